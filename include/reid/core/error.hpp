@@ -41,6 +41,9 @@ enum class Status {
   kEmptyGallery,        ///< nothing to match against
   kEmptyCloud,          ///< a point cloud with no finite point
   kNotConverged,        ///< an iterative solver did not converge
+  kNonFiniteDescriptor, ///< a descriptor row holds NaN or infinite values
+  kImageSizeMismatch,   ///< the image's size differs from the camera's (wrong camera or resized image)
+  kImplausibleScale,    ///< skeleton positions are not in metres (millimetres?) or have the wrong axes
 };
 
 /// A short English description of a status, for messages.
@@ -58,6 +61,9 @@ enum class Status {
     case Status::kEmptyGallery: return "empty gallery";
     case Status::kEmptyCloud: return "empty point cloud";
     case Status::kNotConverged: return "did not converge";
+    case Status::kNonFiniteDescriptor: return "descriptor row has NaN or infinite values";
+    case Status::kImageSizeMismatch: return "image size differs from the camera's";
+    case Status::kImplausibleScale: return "implausible skeleton scale (millimetres instead of metres, or y up?)";
   }
   return "unknown status";
 }
