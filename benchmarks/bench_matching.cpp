@@ -11,6 +11,7 @@
 //   rank1 = share whose best identity is the probe's own,
 // both measured before the timed loop.
 
+#include <optional>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -131,7 +132,7 @@ G& cached_gallery(int n, const std::string& key, const G& prototype) {
 }
 
 template <class T>
-void add_accuracy(benchmark::State& state, const Dataset<T>& d, const std::vector<reid::IdentityId>& best) {
+void add_accuracy(benchmark::State& state, const Dataset<T>& d, const std::vector<std::optional<reid::IdentityId>>& best) {
   reid::Gallery<T, JS> brute;
   const auto& ref = cached_gallery(static_cast<int>(d.gallery.size()), "brute", brute);
   int agree = 0, rank1 = 0;
@@ -149,7 +150,7 @@ void bench_match(benchmark::State& state, const std::string& key, G prototype) {
   const int n = static_cast<int>(state.range(0));
   const Dataset<T>& d = Dataset<T>::get(n);
   const G& g = cached_gallery(n, key, prototype);
-  std::vector<reid::IdentityId> best;
+  std::vector<std::optional<reid::IdentityId>> best;
   for (const auto& p : d.probes) best.push_back(g.match(p).best());
   std::size_t p = 0;
   for (auto _ : state) {

@@ -37,7 +37,7 @@ void orb_extract(benchmark::State& state, int width, int height, int joints) {
   const reid::PinholeCamera cam = reid::PinholeCamera{}.scaled(static_cast<float>(width) / 640.f);  // f = 525 or 1050
   reid::SkeletonJoints<reid::KinectV1> source;
   source.setting.radius_m = 0.10f;
-  std::vector<reid::Keypoint> kps = source(standing_person(2.5f), cam).points;
+  std::vector<reid::Keypoint> kps = source(standing_person(2.5f), cam).points.to_vector();
   kps.resize(std::min(kps.size(), static_cast<std::size_t>(joints)));
   const Descriptor d{};
   std::vector<std::uint8_t> rows(kps.size() * 32), ok(kps.size());

@@ -93,7 +93,7 @@ void sift_extract(benchmark::State& state, int width, int height, int opencv_thr
   const reid::PinholeCamera cam = reid::PinholeCamera{}.scaled(static_cast<float>(width) / 640.f);  // f = 525 or 1050
   reid::SkeletonJoints<reid::KinectV1> source;
   source.setting.radius_m = 0.10f;
-  const std::vector<reid::Keypoint> kps = source(standing_person(2.5f), cam).points;
+  const std::vector<reid::Keypoint> kps = source(standing_person(2.5f), cam).points.to_vector();
   const Descriptor d{};
   std::vector<float> rows(kps.size() * 128);
   std::vector<std::uint8_t> ok(kps.size());

@@ -60,7 +60,10 @@ int main() {
     }
     const auto best = votes.result().best();
     correct += best == id;
-    std::printf("probe sequence of identity %d -> identity %lld\n", id, static_cast<long long>(best));
+    if (best)
+      std::printf("probe sequence of identity %d -> identity %lld\n", id, static_cast<long long>(*best));
+    else
+      std::printf("probe sequence of identity %d -> nobody (no usable frame)\n", id);
   }
   std::printf("colour-histogram SPS: %d of %d sequences re-identified\n", correct, s.identities);
   return 0;

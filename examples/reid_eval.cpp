@@ -41,6 +41,8 @@
 
 namespace {
 
+std::string decision_text(std::optional<reid::IdentityId> id) { return id ? std::to_string(*id) : std::string("none"); }
+
 using Clock = std::chrono::steady_clock;
 using JS = reid::KinectV1;
 using Source = reid::SkeletonJoints<JS>;
@@ -365,7 +367,7 @@ reid::eval::MethodResult evaluate_with(const M& m, const SynthDataset& ds, const
   r.matching_ms_per_frame = matched ? matching_ms / static_cast<double>(matched) : 0.0;
   std::string decisions;  // truth->decision of every probe sequence (first trial), for reading confusions
   for (std::size_t q = 0; q < m.probe.size() && q < sequences.size(); ++q)
-    decisions += (q ? " " : "") + std::to_string(sequences[q].truth) + "->" + std::to_string(sequences[q].scores.best());
+    decisions += (q ? " " : "") + std::to_string(sequences[q].truth) + "->" + decision_text(sequences[q].scores.best());
   r.notes.emplace_back("sequence_decisions", decisions);
   r.notes.emplace_back("frames_without_signature", std::to_string(m.failed));
   for (const auto& [status, count] : m.rejected) r.notes.emplace_back(std::string("rejected: ") + reid::to_string(status), std::to_string(count));

@@ -44,16 +44,22 @@ set(reid_compile_fail
     "bad_aggregator=reid: an aggregator needs"
     "no_default_distance=reid: no default distance for this descriptor element type"
     "mixed_joint_sets=reid: signatures of different joint sets cannot be compared"
-    "skeleton_of_non_joint_set=reid: Skeleton needs a joint set type")
+    "skeleton_of_non_joint_set=reid: not a joint set"
+    "descriptor_dynamic_dims_without_runtime_dims=reid: a descriptor policy with `dims = -1` needs `int runtime_dims"
+    "double_descriptor_default_distance=reid: no default distance for this descriptor element type"
+    "descriptor_without_value_type_default_distance=reid: a descriptor policy needs `using value_type"
+    "joint_set_missing_member=reid: a joint set needs `static constexpr std::array<int, kCount> kSymmetric`")
 set(reid_cf_flags -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include -isystem ${EIGEN3_INCLUDE_DIR})
+string(JOIN " " reid_cf_flags_str ${reid_cf_flags})
 foreach(entry ${reid_compile_fail})
   string(FIND "${entry}" "=" eq)
   string(SUBSTRING "${entry}" 0 ${eq} name)
   math(EXPR eq "${eq} + 1")
   string(SUBSTRING "${entry}" ${eq} -1 regex)
-  add_test(NAME compile_fail.${name} COMMAND ${CMAKE_CXX_COMPILER} ${reid_cf_flags}
-                                             ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cpp)
-  set_tests_properties(compile_fail.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS compile_fail)
+  add_test(NAME compile_fail.${name}
+           COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DFLAGS=${reid_cf_flags_str}" "-DREGEX=${regex}"
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check.cmake)
+  set_tests_properties(compile_fail.${name} PROPERTIES LABELS compile_fail)
 endforeach()
 # The control case: the same shared header and well-formed policies compile.
 add_test(NAME compile_fail.control_pipeline_compiles

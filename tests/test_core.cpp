@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -291,13 +293,32 @@ TEST(Distance, DefaultDistanceFollowsTheElementType) {
   SUCCEED();
 }
 
+struct Logged {};
 TEST(Assert, HandlerCanBeReplacedAndRestored) {
   static int calls = 0;
-  auto previous = reid::set_assertion_handler([](const char*, const char*, const char*, int) { ++calls; });
-  REID_CHECK(1 == 2, "deliberate");
+  auto previous = reid::set_assertion_handler([](const char*, const char*, const char*, int) {
+    ++calls;
+    throw Logged{};
+  });
+  EXPECT_THROW(REID_CHECK(1 == 2, "deliberate"), Logged);
   EXPECT_EQ(calls, 1);
   reid::set_assertion_handler(previous);
   EXPECT_THROW(REID_CHECK(false, "deliberate"), reid::AssertionError);
+}
+
+// Regression: a handler that returned let execution continue past the failed check (push_row
+// on joint 40 then shifted a 32-bit mask by 40 and wrote past the rows). Now reid aborts.
+void push_row_40_with_a_returning_handler() {
+  reid::set_assertion_handler([](const char*, const char*, const char*, int) {});
+  reid::Signature<float, reid::KinectV1> sig(4);
+  const float row[4] = {1.f, 2.f, 3.f, 4.f};
+  sig.push_row(40, row);
+  std::fprintf(stderr, "continued past the check\n");
+  std::exit(0);
+}
+TEST(AssertDeathTest, AHandlerThatReturnsDoesNotLetExecutionContinue) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(push_row_40_with_a_returning_handler(), "");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 // reid::flann_adapter::FlannGallery against the brute-force oracle reid::Gallery.
 
+#include <optional>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -349,7 +350,7 @@ TEST(FlannGallery, ConcurrentMatchesBuildOnceAndAgree) {
     for (int k = 0; k < 3; ++k) enrol_both(flann, brute, id, data.sample(static_cast<std::size_t>(id), 5.0));
   std::vector<reid::Signature<float, JS>> probes;
   for (int p = 0; p < 8; ++p) probes.push_back(data.sample(static_cast<std::size_t>(p), 6.0));
-  std::vector<IdentityId> best(probes.size() * 4, -2);
+  std::vector<std::optional<IdentityId>> best(probes.size() * 4);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -90,7 +91,7 @@ TEST(Aggregators, VoteGivesTheSequenceToTheMostVotedIdentity) {
 TEST(Aggregators, VoteWithoutFramesIsAnEmptyResultNotACrash) {
   const auto r = reid::Vote{}.start().result();
   EXPECT_EQ(r.status, reid::Status::kNoUsableJoints);
-  EXPECT_EQ(r.best(), -1);
+  EXPECT_FALSE(r.best().has_value());
 }
 
 TEST(Aggregators, MinMxNKeepsTheSmallestDistancePerIdentity) {
@@ -177,6 +178,178 @@ TEST(SpsPipeline, BadFramesGiveAStatusNeverACrash) {
   EXPECT_EQ(p.extract(gray.view(), upright(2.f), cam).status, reid::Status::kNoUsableJoints);
   p.setting.min_joints = 25;
   EXPECT_EQ(p.extract(img.view(), upright(2.f), cam).status, reid::Status::kTooFewJoints);
+}
+
+// ---- issue 6 regressions -------------------------------------------------------------------
+
+TEST(IdentityScores, NoIdentityIsAnEmptyOptionalAndMinusOneIsAValidId) {
+  reid::IdentityScores none;
+  EXPECT_FALSE(none.best().has_value());
+  reid::IdentityScores all_inf;
+  all_inf.ids = {1, 2};
+  all_inf.scores = {INFINITY, INFINITY};
+  EXPECT_FALSE(all_inf.best().has_value());
+  reid::Gallery<float, reid::KinectV1> g;
+  ASSERT_EQ(g.enrol(-1, make_sig(0.f)), reid::Status::kOk);  // -1 was the old "none" sentinel
+  ASSERT_EQ(g.enrol(5, make_sig(3.f)), reid::Status::kOk);
+  const auto best = g.match(make_sig(0.1f)).best();
+  ASSERT_TRUE(best.has_value());
+  EXPECT_EQ(*best, -1);
+  EXPECT_EQ(g.match(make_sig(0.1f)).score_of(5).has_value(), true);
+  EXPECT_FALSE(g.match(make_sig(0.1f)).score_of(6).has_value());
+}
+
+// Regression: Vote indexed every frame by the first frame's identity order, so a gallery that
+// grew between frames overflowed the heap (ASan) and a reordered one sent votes to the wrong people.
+TEST(Aggregators, VoteAndMinCountByIdentityWhenTheGalleryGrowsOrReorders) {
+  reid::IdentityScores first;
+  first.ids = {7, 8};
+  first.scores = {1.f, 2.f};  // votes 7
+  reid::IdentityScores grown;
+  grown.ids = {7, 8, 9, 10};
+  grown.scores = {3.f, 2.f, 0.5f, 4.f};  // votes 9 (enrolled after the first frame)
+  reid::IdentityScores reordered;
+  reordered.ids = {10, 9, 8, 7};
+  reordered.scores = {5.f, 0.2f, 4.f, 3.f};  // votes 9 again, though 9 is at position 1 now
+  auto vote = reid::Vote{}.start();
+  vote.add(first);
+  vote.add(grown);
+  vote.add(reordered);
+  const auto r = vote.result();
+  ASSERT_EQ(r.status, reid::Status::kOk);
+  ASSERT_EQ(r.ids.size(), 4u);
+  EXPECT_EQ(r.best(), 9);
+  // 7 (one vote) ranks ahead of 8 and 10 (none); 10 was last whenever present.
+  EXPECT_LT(*r.score_of(7), *r.score_of(8));
+  EXPECT_LT(*r.score_of(8), *r.score_of(10));
+
+  auto min = reid::MinMxN{}.start();
+  min.add(first);
+  min.add(grown);
+  min.add(reordered);
+  const auto m = min.result();
+  ASSERT_EQ(m.ids.size(), 4u);
+  EXPECT_FLOAT_EQ(*m.score_of(7), 1.f);
+  EXPECT_FLOAT_EQ(*m.score_of(8), 2.f);
+  EXPECT_FLOAT_EQ(*m.score_of(9), 0.2f);
+  EXPECT_FLOAT_EQ(*m.score_of(10), 4.f);
+  EXPECT_EQ(m.best(), 9);
+}
+
+TEST(Aggregators, MalformedOrFailedFramesAreIgnored) {
+  reid::IdentityScores bad;
+  bad.ids = {1, 2, 3};
+  bad.scores = {0.f};  // lengths differ
+  reid::IdentityScores failed;
+  failed.status = reid::Status::kEmptyGallery;
+  failed.ids = {1};
+  failed.scores = {0.f};
+  auto vote = reid::Vote{}.start();
+  vote.add(bad);
+  vote.add(failed);
+  EXPECT_EQ(vote.result().status, reid::Status::kNoUsableJoints);
+  auto min = reid::MinMxN{}.start();
+  min.add(bad);
+  EXPECT_EQ(min.result().status, reid::Status::kNoUsableJoints);
+  auto single = reid::SingleFrame{}.start();
+  single.add(frame({1.f, 0.f, 2.f}));
+  single.add(failed);  // the last usable frame decides
+  EXPECT_EQ(single.result().best(), 8);
+}
+
+TEST(Gallery, EnrolRefusesRowsWithNaNOrInfinity) {
+  reid::Gallery<float, reid::KinectV1> g;
+  Sig nan_sig = make_sig(std::nanf(""));
+  EXPECT_EQ(g.enrol(1, nan_sig), reid::Status::kNonFiniteDescriptor);
+  EXPECT_EQ(g.enrol(1, make_sig(INFINITY)), reid::Status::kNonFiniteDescriptor);
+  EXPECT_EQ(g.size(), 0u);
+  EXPECT_EQ(g.enrol(1, make_sig(1.f)), reid::Status::kOk);
+}
+
+TEST(Gallery, MatchIntoAReusedResultEqualsMatchByValue) {
+  reid::Gallery<float, reid::KinectV1> g;
+  (void)g.enrol(3, make_sig(0.f));
+  (void)g.enrol(4, make_sig(2.f));
+  reid::IdentityScores out;
+  out.ids = {99, 98, 97};  // stale content is replaced
+  out.scores = {0.f, 0.f, 0.f};
+  EXPECT_EQ(g.match(make_sig(1.5f), out), reid::Status::kOk);
+  const auto want = g.match(make_sig(1.5f));
+  EXPECT_EQ(out.ids, want.ids);
+  EXPECT_EQ(out.scores, want.scores);
+  EXPECT_EQ(g.match(Sig(4), out), reid::Status::kNoUsableJoints);
+}
+
+/// A keypoint source that fills only the first three joints of a 20-joint set.
+struct ThreeJointSource {
+  using joint_set = reid::KinectV1;
+  reid::Keypoints operator()(const reid::Skeleton<reid::KinectV1>& s, const reid::PinholeCamera& cam) const {
+    const auto full = reid::SkeletonJoints<reid::KinectV1>{}(s, cam);
+    reid::Keypoints out;
+    out.points.resize(3);
+    for (std::size_t j = 0; j < 3; ++j) out.points[j] = full.points[j];
+    return out;
+  }
+};
+
+// Regression: a source returning fewer points than JS::kCount overflowed the heap in
+// TrackedJoints. Keypoints are now a fixed per-joint array whose unfilled joints are kMissing.
+TEST(SpsPipeline, AKeypointSourceThatFillsFewerJointsLeavesTheRestUnusable) {
+  reid::SpsPipeline<ThreeJointSource, MeanColour, reid::Euclidean, reid::AllJoints> p;
+  const reid::PinholeCamera cam;
+  reid::Image img(640, 480, reid::PixelFormat::kRGB8, 100);
+  const auto ex = p.extract(img.view(), upright(2.f), cam);
+  ASSERT_TRUE(ex.ok()) << reid::to_string(ex.status);
+  EXPECT_EQ(ex.signature.mask(), reid::JointMask::first(3));
+  EXPECT_EQ(ex.keypoints.points[19].issue, reid::KeypointIssue::kMissing);
+}
+
+TEST(SpsPipeline, AnImageOfAnotherSizeThanTheCameraIsRefusedWithAStatus) {
+  reid::SpsPipeline<reid::SkeletonJoints<reid::KinectV1>, MeanColour> p;
+  const reid::PinholeCamera cam;  // 640 x 480
+  reid::Image small(320, 240, reid::PixelFormat::kRGB8, 100);
+  EXPECT_EQ(p.extract(small.view(), upright(2.f), cam).status, reid::Status::kImageSizeMismatch);
+  p.setting.check_image_size = false;  // the old behaviour, on request
+  EXPECT_NE(p.extract(small.view(), upright(2.f), cam).status, reid::Status::kImageSizeMismatch);
+}
+
+TEST(SpsPipeline, ExtractIntoAReusedExtractionEqualsExtractByValue) {
+  reid::SpsPipeline<reid::SkeletonJoints<reid::KinectV1>, MeanColour> p;
+  const reid::PinholeCamera cam;
+  reid::Image img(640, 480, reid::PixelFormat::kRGB8);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) img.pixel(x, y)[1] = static_cast<std::uint8_t>((x * 7 + y * 3) % 251);
+  decltype(p)::Extraction ex;
+  for (float z : {2.f, 2.5f, 3.f}) {
+    EXPECT_EQ(p.extract(img.view(), upright(z), cam, ex), reid::Status::kOk);
+    const auto want = p.extract(img.view(), upright(z), cam);
+    EXPECT_EQ(ex.signature, want.signature);
+  }
+  EXPECT_EQ(p.extract(reid::ImageView{}, upright(2.f), cam, ex), reid::Status::kEmptyImage);
+  EXPECT_TRUE(ex.signature.empty());  // nothing stale left from the previous frame
+}
+
+/// A descriptor whose length is known only at run time.
+struct RuntimeLength {
+  using value_type = float;
+  static constexpr int dims = -1;
+  int n = 5;
+  [[nodiscard]] int runtime_dims() const { return n; }
+  bool operator()(const reid::ImageView&, const reid::Keypoint& kp, float* row) const {
+    for (int i = 0; i < n; ++i) row[i] = kp.x + static_cast<float>(i);
+    return true;
+  }
+};
+
+TEST(SpsPipeline, RuntimeDimsDescriptorsWork) {
+  reid::SpsPipeline<reid::SkeletonJoints<reid::KinectV1>, RuntimeLength> p;
+  p.descriptor.n = 7;
+  reid::Image img(640, 480, reid::PixelFormat::kRGB8, 100);
+  const auto ex = p.extract(img.view(), upright(2.f), reid::PinholeCamera{});
+  ASSERT_TRUE(ex.ok());
+  EXPECT_EQ(ex.signature.dims(), 7);
+  p.descriptor.n = 0;  // a user bug at run time: a status, not a crash
+  EXPECT_EQ(p.extract(img.view(), upright(2.f), reid::PinholeCamera{}).status, reid::Status::kLengthMismatch);
 }
 
 }  // namespace

@@ -367,7 +367,7 @@ TEST(Orb, DescribesEveryJointOfAStandingPersonInTheSpsPipeline) {
   EXPECT_EQ(ex.signature.joints(), J::kCount);
   EXPECT_EQ(ex.signature.dims(), 32);
   // Same rows as OpenCV's whole-image ORB on the pipeline's keypoints.
-  const Rows ref = run(OpenCvOrb{}, *reid::cv_adapter::view_of(img), ex.keypoints.points);
+  const Rows ref = run(OpenCvOrb{}, *reid::cv_adapter::view_of(img), ex.keypoints.points.to_vector());
   for (int j = 0; j < J::kCount; ++j)
     EXPECT_EQ(
         std::vector<std::uint8_t>(ex.signature.row(j), ex.signature.row(j) + 32),

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +18,9 @@ class AssertionError : public std::logic_error {
 };
 
 /// Signature of an assertion handler: the failed expression, a message, the source location.
-/// A handler may throw, log, or terminate; if it returns, execution continues after the check.
+/// A handler may throw (the default throws reid::AssertionError) or terminate. It must not
+/// return: code after a failed check relies on it (an index out of range would be used), so
+/// when a handler returns, reid calls std::abort() right after it. Log, then throw.
 using AssertionHandler = void (*)(const char* expr, const char* msg, const char* file, int line);
 
 namespace detail {
@@ -38,8 +41,9 @@ inline AssertionHandler set_assertion_handler(AssertionHandler handler) noexcept
 }
 
 namespace detail {
-inline void assertion_failed(const char* expr, const char* msg, const char* file, int line) {
+[[noreturn]] inline void assertion_failed(const char* expr, const char* msg, const char* file, int line) {
   detail::assertion_handler_slot().load()(expr, msg, file, line);
+  std::abort();  // the handler returned: continuing past a failed precondition is never safe
 }
 }  // namespace detail
 

@@ -9,17 +9,21 @@
 
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/joint_set.hpp"
+#include "reid/core/joint_set_check.hpp"
 
 namespace reid {
 
 /// One skeleton of joint set JS: per joint a 3D position in the depth camera frame (metres,
 /// x right, y down, z forward), an optional 2D pixel position in the colour image (for data
 /// annotated in 2D only) and the tracker's state. Missing values are NaN.
+/// A plain value type (fixed-size arrays, no allocation): copy it freely between threads.
 template <class JS>
 struct Skeleton {
-  static_assert(is_joint_set_v<JS>, "reid: Skeleton needs a joint set type such as reid::KinectV1");
+  // One reid: message, naming the missing member, when JS is not a joint set (the check
+  // static_asserts itself; `|| true` keeps this assert from adding a second message).
+  static_assert(check_joint_set<JS>() || true);
   using joint_set = JS;
-  static constexpr int kJoints = JS::kCount;
+  static constexpr int kJoints = detail::joint_count_or_one<JS>();
 
   std::array<Eigen::Vector3f, kJoints> position;
   std::array<Eigen::Vector2f, kJoints> pixel;

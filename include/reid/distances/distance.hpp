@@ -7,20 +7,24 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <type_traits>
 
 #include <Eigen/Core>
 
+#include "reid/core/concepts.hpp"
 #include "reid/core/signature.hpp"
 
 namespace reid {
+
+// Distances are stateless value types: every member is const and safe to call concurrently.
 
 /// Euclidean distance, SPS Eq. 5, for real-valued (float) descriptors.
 /// `row` returns the squared L2 distance of two rows; `finish` turns the sum over the compared
 /// joints into the distance, normalised per compared joint: sqrt(sum / joints).
 struct Euclidean {
   using value_type = float;
-  static constexpr const char* kName = "euclidean";
+  static constexpr std::string_view kName = "euclidean";
   [[nodiscard]] float row(const float* a, const float* b, int n) const noexcept {
     using V = Eigen::Map<const Eigen::VectorXf>;
     return (V(a, n) - V(b, n)).squaredNorm();
@@ -34,7 +38,7 @@ struct Euclidean {
 /// `row` counts differing bits with popcount; `finish` divides by the compared joints.
 struct Hamming {
   using value_type = std::uint8_t;
-  static constexpr const char* kName = "hamming";
+  static constexpr std::string_view kName = "hamming";
   [[nodiscard]] float row(const std::uint8_t* a, const std::uint8_t* b, int n) const noexcept {
     std::uint64_t bits = 0;
     int i = 0;
@@ -65,17 +69,23 @@ struct Hamming {
 namespace detail {
 template <class T>
 struct default_distance {
-  static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint8_t>,
-                "reid: no default distance for this descriptor element type; use float rows (Euclidean) or "
-                "packed std::uint8_t rows (Hamming), or pass a distance policy explicitly");
-  using type = std::conditional_t<std::is_same_v<T, float>, Euclidean, Hamming>;
+  using type = std::conditional_t<std::is_same_v<T, float>, Euclidean,
+                                  std::conditional_t<std::is_same_v<T, std::uint8_t>, Hamming, NoDefaultDistance<T>>>;
+};
+template <class D, class = void>
+struct default_distance_for {
+  using type = DescriptorWithoutValueType;
+};
+template <class D>
+struct default_distance_for<D, std::void_t<typename D::value_type>> {
+  using type = typename default_distance<typename D::value_type>::type;
 };
 }  // namespace detail
 
 /// The distance a descriptor gets unless another is named: binary (std::uint8_t) -> Hamming,
 /// real (float) -> Euclidean. D is a descriptor policy (anything with a value_type).
 template <class D>
-using default_distance_t = typename detail::default_distance<typename D::value_type>::type;
+using default_distance_t = typename detail::default_distance_for<D>::type;
 
 /// Distance of two signatures over the joints present in both (the TJ rule), normalised per
 /// compared joint by the distance's `finish`. Returns +infinity when they share fewer than

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "reid/matching/gallery.hpp"
+#include "reid/core/identity_scores.hpp"
 
 namespace reid::eval {
 

@@ -2,35 +2,22 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
-#include <array>
-#include <cstdint>
+#include <cstddef>
+#include <string_view>
 
 #include "reid/core/joint_mask.hpp"
+#include "reid/core/joint_plan.hpp"
 #include "reid/core/joint_set.hpp"
-#include "reid/keypoints/keypoint.hpp"
+#include "reid/core/keypoint.hpp"
 
 namespace reid {
 
-/// What a joint policy decides for one frame: for every joint j of the signature, the joint
-/// whose descriptor fills row j (`source[j]`, -1 = no row). `describe` is the set of joints
-/// at which a descriptor must be computed.
-struct JointPlan {
-  std::array<int, 32> source{};
-  JointMask rows;      ///< joints that get a row in the signature
-  JointMask describe;  ///< joints at which to compute a descriptor
-
-  JointPlan() { source.fill(-1); }
-  void assign(int row, int from) {
-    source[static_cast<std::size_t>(row)] = from;
-    rows.set(row);
-    describe.set(from);
-  }
-};
+// Joint policies are stateless value types: plan() is const and safe to call concurrently.
 
 /// TJ (SPS Sec. II-C1, Eq. 3): a row for every joint that is tracked in this frame and has a
 /// usable keypoint. Two TJ signatures are compared on the joints present in both.
 struct TrackedJoints {
-  static constexpr const char* kName = "tj";
+  static constexpr std::string_view kName = "tj";
   template <class JS>
   [[nodiscard]] JointPlan plan(const Keypoints& kps) const {
     JointPlan p;
@@ -46,7 +33,7 @@ struct TrackedJoints {
 /// the row of a joint that is not tracked is the descriptor at its symmetric joint when that
 /// one is tracked (symmetric-joint substitution).
 struct AllJoints {
-  static constexpr const char* kName = "aj";
+  static constexpr std::string_view kName = "aj";
   template <class JS>
   [[nodiscard]] JointPlan plan(const Keypoints& kps) const {
     JointPlan p;
@@ -70,7 +57,7 @@ struct AllJoints {
 /// ankles and feet), which trackers misplace most. Composes with TJ or AJ.
 template <class Base = TrackedJoints>
 struct NoHandsFeet {
-  static constexpr const char* kName = "nhf";
+  static constexpr std::string_view kName = "nhf";
   Base base;
   template <class JS>
   [[nodiscard]] JointPlan plan(const Keypoints& kps) const {

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
+#include <array>
+#include <cstddef>
+#include <string_view>
 
 #include "reid/core/camera.hpp"
 #include "reid/core/skeleton.hpp"
-#include "reid/keypoints/keypoint.hpp"
+#include "reid/core/keypoint.hpp"
 
 namespace reid {
 
@@ -18,10 +20,11 @@ namespace reid {
 /// Frames where a joint leaves the image to the left or right, or where the person is farther than
 /// `max_distance_m`, are flagged (SPS Sec. II-A and footnote 7: the tracker's skeleton is
 /// poor there); whether a flagged frame is used is the pipeline's choice.
+/// Stateless apart from its Setting: operator() is const, allocation-free and thread-safe.
 template <class JS>
 struct SkeletonJoints {
   using joint_set = JS;
-  static constexpr const char* kName = "skeleton";
+  static constexpr std::string_view kName = "skeleton";
 
   struct Setting {
     float radius_m = 0.10f;          ///< R of Eq. 1: metric radius of the described neighbourhood
@@ -40,11 +43,12 @@ struct SkeletonJoints {
   [[nodiscard]] Keypoints operator()(const Skeleton<JS>& s, const PinholeCamera& cam) const {
     Keypoints out;
     out.points.resize(JS::kCount);
-    std::vector<float> depths;
-    depths.reserve(JS::kCount);
+    std::array<float, kMaxJoints> depths{};
+    std::size_t n_depths = 0;
     for (int j = 0; j < JS::kCount; ++j) {
       Keypoint& k = out.points[static_cast<std::size_t>(j)];
       k.joint = j;
+      k.issue = KeypointIssue::kNone;
       k.tracked = s.state[static_cast<std::size_t>(j)] == JointState::kTracked;
       if (s.has_position(j)) {
         const Eigen::Vector3f& p = s.position[static_cast<std::size_t>(j)];
@@ -54,7 +58,7 @@ struct SkeletonJoints {
           k.issue = KeypointIssue::kBehindCamera;
           continue;
         }
-        depths.push_back(z);
+        depths[n_depths++] = z;
         k.x = uv->x();
         k.y = uv->y();
         const auto r = image_radius(cam.focal(), setting.radius_m, z);
@@ -79,9 +83,10 @@ struct SkeletonJoints {
         if (sideways || setting.flag_vertical_exits) out.flags.partly_outside = true;
       }
     }
-    if (!depths.empty()) {
-      auto mid = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
-      std::nth_element(depths.begin(), mid, depths.end());
+    if (n_depths > 0) {
+      const auto end = depths.begin() + static_cast<std::ptrdiff_t>(n_depths);
+      auto mid = depths.begin() + static_cast<std::ptrdiff_t>(n_depths / 2);
+      std::nth_element(depths.begin(), mid, end);
       out.flags.distance = *mid;
       out.flags.too_far = *mid > setting.max_distance_m;
     }

@@ -3,40 +3,26 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <type_traits>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
 #include <vector>
 
 #include "reid/core/error.hpp"
+#include "reid/core/identity_scores.hpp"
 #include "reid/core/signature.hpp"
 #include "reid/distances/distance.hpp"
 
 namespace reid {
 
-/// Identity label of an enrolled person.
-using IdentityId = std::int64_t;
-
-/// Per-identity scores of one probe: `scores[i]` is the distance to identity `ids[i]`
-/// (smaller is better; +infinity when the identity has no comparable signature).
-struct IdentityScores {
-  Status status = Status::kOk;
-  std::vector<IdentityId> ids;
-  std::vector<float> scores;
-
-  /// The identity with the smallest score, or -1 when none is finite.
-  [[nodiscard]] IdentityId best() const noexcept {
-    IdentityId id = -1;
-    float s = std::numeric_limits<float>::infinity();
-    for (std::size_t i = 0; i < scores.size(); ++i)
-      if (scores[i] < s) { s = scores[i]; id = ids[i]; }
-    return id;
-  }
-};
-
 /// A gallery of enrolled signatures, matched by brute force. Owns enrolment (identities can
 /// be added and removed at run time) and returns per-identity scores: the minimum distance
-/// between the probe and each identity's signatures (nearest neighbour).
+/// between the probe and each identity's signatures (nearest neighbour), in enrolment order
+/// of the identities.
+/// Thread safety: `match` and the other const members may run concurrently from any number of
+/// threads; `enrol` and `remove` need exclusive access (no concurrent match).
 template <class T, class JS, class Dist = typename detail::default_distance<T>::type>
 class Gallery {
  public:
@@ -51,10 +37,15 @@ class Gallery {
   explicit Gallery(Setting s, Dist d = Dist{}) : setting_(s), dist_(d) {}
 
   /// Adds a signature of identity `id`. Refuses (kLengthMismatch) a row length other than the
-  /// gallery's, and (kNoUsableJoints) an empty signature; the gallery is unchanged then.
+  /// gallery's, (kNoUsableJoints) an empty signature and (kNonFiniteDescriptor) a row with NaN
+  /// or infinite values (it would compare as NaN with every probe); the gallery is unchanged then.
   [[nodiscard]] Status enrol(IdentityId id, signature_type sig) {
     if (sig.empty()) return Status::kNoUsableJoints;
     if (dims_ != 0 && sig.dims() != dims_) return Status::kLengthMismatch;
+    if constexpr (std::is_floating_point_v<T>) {
+      for (const T v : sig.data())
+        if (!std::isfinite(v)) return Status::kNonFiniteDescriptor;
+    }
     dims_ = sig.dims();
     std::size_t slot = slot_of(id);
     if (slot == ids_.size()) {
@@ -90,17 +81,25 @@ class Gallery {
   /// Per-identity nearest-neighbour distances of `probe`.
   [[nodiscard]] IdentityScores match(const signature_type& probe) const {
     IdentityScores out;
-    out.ids = ids_;
+    match(probe, out);
+    return out;
+  }
+
+  /// The same into `out`, reusing its capacity: no allocation once `out` has held as many
+  /// identities (the steady state of a robot matching every frame). Returns out.status.
+  Status match(const signature_type& probe, IdentityScores& out) const {
+    out.status = Status::kOk;
+    out.ids.assign(ids_.begin(), ids_.end());
     out.scores.assign(ids_.size(), std::numeric_limits<float>::infinity());
-    if (signatures_.empty()) { out.status = Status::kEmptyGallery; return out; }
-    if (probe.empty()) { out.status = Status::kNoUsableJoints; return out; }
-    if (probe.dims() != dims_) { out.status = Status::kLengthMismatch; return out; }
+    if (signatures_.empty()) return out.status = Status::kEmptyGallery;
+    if (probe.empty()) return out.status = Status::kNoUsableJoints;
+    if (probe.dims() != dims_) return out.status = Status::kLengthMismatch;
     for (std::size_t i = 0; i < signatures_.size(); ++i) {
       const float d = signature_distance(dist_, probe, signatures_[i], setting_.min_common_joints);
       float& s = out.scores[owner_[i]];
       s = std::min(s, d);
     }
-    return out;
+    return out.status;
   }
 
   [[nodiscard]] std::size_t identities() const noexcept { return ids_.size(); }

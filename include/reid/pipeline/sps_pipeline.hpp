@@ -2,6 +2,7 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -20,26 +21,32 @@
 
 namespace reid {
 
-/// The SPS pipeline assembled from policies at compile time (no virtual call anywhere):
-///   Frame -(KeypointSource)-> Keypoints -(JointPolicy)-> plan -(Descriptor)-> Signature
-///   Signature -(Distance, Gallery)-> IdentityScores -(Aggregator)-> sequence decision.
-/// Policies are public members; each has a nested Setting with in-class defaults.
-template <class KeypointSource, class Descriptor, class Distance = default_distance_t<Descriptor>,
-          class JointPolicy = TrackedJoints, class Aggregator = Vote>
-class SpsPipeline {
- public:
-  static_assert(detail::is_keypoint_source<KeypointSource>::value,
-                "reid: the keypoint source needs `using joint_set = JS;` and `Keypoints operator()(const Skeleton<JS>&, "
-                "const PinholeCamera&) const`; see reid::SkeletonJoints");
-  using joint_set = typename KeypointSource::joint_set;
-  static_assert(check_descriptor_and_distance<Descriptor, Distance>());
-  static_assert(detail::is_joint_policy<JointPolicy, joint_set>::value,
-                "reid: a joint policy needs `template <class JS> JointPlan plan(const Keypoints&) const`; see "
-                "reid::TrackedJoints");
-  static_assert(detail::is_aggregator<Aggregator>::value,
-                "reid: an aggregator needs `start()` returning an accumulator with add(const IdentityScores&) and "
-                "result(); see reid::Vote");
+namespace detail {
 
+/// Every policy check of SpsPipeline, each giving at most one `reid:` message.
+template <class KeypointSource, class Descriptor, class Distance, class JointPolicy, class Aggregator>
+constexpr bool check_sps() {
+  constexpr bool source = check_keypoint_source<KeypointSource>();
+  constexpr bool descriptor = check_descriptor<Descriptor>();
+  constexpr bool distance = check_distance<Descriptor, Distance>();
+  constexpr bool aggregator = check_aggregator<Aggregator>();
+  if constexpr (source) {
+    constexpr bool joints = check_joint_policy<JointPolicy, typename KeypointSource::joint_set>();
+    return descriptor && distance && aggregator && joints;
+  } else {
+    return false;
+  }
+}
+
+/// What SpsPipeline derives from when a policy check failed: nothing, so the `reid:` message
+/// is the only error.
+struct InvalidSpsPipeline {};
+
+/// The SPS pipeline body (see SpsPipeline).
+template <class KeypointSource, class Descriptor, class Distance, class JointPolicy, class Aggregator>
+class SpsPipelineImpl {
+ public:
+  using joint_set = typename KeypointSource::joint_set;
   using value_type = typename Descriptor::value_type;
   using signature_type = Signature<value_type, joint_set>;
   using gallery_type = Gallery<value_type, joint_set, Distance>;
@@ -48,6 +55,9 @@ class SpsPipeline {
   struct Setting {
     int min_joints = 1;               ///< fewer rows than this: no signature (kTooFewJoints)
     bool reject_flagged_frames = true;  ///< skip frames flagged partly outside / too far (SPS fn. 7)
+    /// Refuse an image whose size differs from the camera's (kImageSizeMismatch): the joints
+    /// would be projected with the wrong intrinsics. A camera of size 0 x 0 is not checked.
+    bool check_image_size = true;
   };
 
   KeypointSource keypoints;
@@ -57,12 +67,19 @@ class SpsPipeline {
   Aggregator aggregator;
   Setting setting;
 
-  /// Result of extracting one frame's signature.
+  /// Result of extracting one frame's signature. Reused through
+  /// `extract(image, skeleton, camera, extraction)`, it also keeps the scratch buffers, so the
+  /// steady state allocates nothing (the descriptor's own scratch is its business).
   struct Extraction {
     Status status = Status::kOk;
     signature_type signature;
     Keypoints keypoints;
     [[nodiscard]] bool ok() const noexcept { return status == Status::kOk; }
+
+    // Scratch of the extraction (capacity kept between frames).
+    std::vector<Keypoint> todo;
+    std::vector<value_type> rows;
+    std::vector<std::uint8_t> described;
   };
 
   /// Elements per descriptor row.
@@ -77,44 +94,74 @@ class SpsPipeline {
   /// The signature of the person with skeleton `skel` in colour image `image` seen by `cam`.
   [[nodiscard]] Extraction extract(const ImageView& image, const skeleton_type& skel, const PinholeCamera& cam) const {
     Extraction ex;
-    if (image.empty()) { ex.status = Status::kEmptyImage; return ex; }
+    extract(image, skel, cam, ex);
+    return ex;
+  }
+
+  /// The same into a reused `ex` (no allocation once it has held a frame's rows). Returns ex.status.
+  Status extract(const ImageView& image, const skeleton_type& skel, const PinholeCamera& cam, Extraction& ex) const {
+    const int n = dims();
+    if (n <= 0) return ex.status = Status::kLengthMismatch;
+    ex.signature.reset(n);
+    ex.keypoints = Keypoints{};
+    ex.status = Status::kOk;
+    if (image.empty()) return ex.status = Status::kEmptyImage;
+    if (setting.check_image_size && cam.width > 0 && cam.height > 0 &&
+        (image.width != cam.width || image.height != cam.height))
+      return ex.status = Status::kImageSizeMismatch;
     ex.keypoints = keypoints(skel, cam);
     if (setting.reject_flagged_frames) {
-      if (ex.keypoints.flags.partly_outside) { ex.status = Status::kPersonOutOfImage; return ex; }
-      if (ex.keypoints.flags.too_far) { ex.status = Status::kPersonTooFar; return ex; }
+      if (ex.keypoints.flags.partly_outside) return ex.status = Status::kPersonOutOfImage;
+      if (ex.keypoints.flags.too_far) return ex.status = Status::kPersonTooFar;
     }
     const JointPlan plan = joints.template plan<joint_set>(ex.keypoints);
-    const int n = dims();
-    std::vector<Keypoint> todo;
-    std::vector<int> slot(static_cast<std::size_t>(joint_set::kCount), -1);
+    std::array<int, kMaxJoints> slot;
+    slot.fill(-1);
+    ex.todo.clear();
     for (int j = 0; j < joint_set::kCount; ++j) {
       if (!plan.describe.test(j)) continue;
-      slot[static_cast<std::size_t>(j)] = static_cast<int>(todo.size());
-      todo.push_back(ex.keypoints.points[static_cast<std::size_t>(j)]);
+      slot[static_cast<std::size_t>(j)] = static_cast<int>(ex.todo.size());
+      ex.todo.push_back(ex.keypoints.points[static_cast<std::size_t>(j)]);
     }
-    std::vector<value_type> rows(todo.size() * static_cast<std::size_t>(n));
-    std::vector<std::uint8_t> ok(todo.size(), 0);
+    ex.rows.resize(ex.todo.size() * static_cast<std::size_t>(n));
+    ex.described.assign(ex.todo.size(), 0);
     if constexpr (detail::has_batch_compute<Descriptor>::value) {
-      if (!todo.empty()) descriptor.compute(image, todo, rows.data(), ok.data());
+      if (!ex.todo.empty()) descriptor.compute(image, ex.todo, ex.rows.data(), ex.described.data());
     } else {
-      for (std::size_t i = 0; i < todo.size(); ++i)
-        ok[i] = descriptor(image, todo[i], rows.data() + i * static_cast<std::size_t>(n)) ? 1 : 0;
+      for (std::size_t i = 0; i < ex.todo.size(); ++i)
+        ex.described[i] = descriptor(image, ex.todo[i], ex.rows.data() + i * static_cast<std::size_t>(n)) ? 1 : 0;
     }
-    ex.signature = signature_type(n);
+    ex.signature.reserve(joint_set::kCount);
     for (int j = 0; j < joint_set::kCount; ++j) {
       const int from = plan.source[static_cast<std::size_t>(j)];
-      if (from < 0) continue;
+      if (from < 0 || from >= kMaxJoints) continue;
       const int s = slot[static_cast<std::size_t>(from)];
-      if (s < 0 || !ok[static_cast<std::size_t>(s)]) continue;
-      ex.signature.push_row(j, rows.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(n));
+      if (s < 0 || !ex.described[static_cast<std::size_t>(s)]) continue;
+      ex.signature.push_row(j, ex.rows.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(n));
     }
     if (ex.signature.empty()) ex.status = Status::kNoUsableJoints;
     else if (ex.signature.joints() < setting.min_joints) ex.status = Status::kTooFewJoints;
-    return ex;
+    return ex.status;
   }
 
   /// An empty gallery configured for this pipeline's distance.
   [[nodiscard]] gallery_type make_gallery(typename gallery_type::Setting s = {}) const { return gallery_type(s, distance); }
 };
+
+}  // namespace detail
+
+/// The SPS pipeline assembled from policies at compile time (no virtual call anywhere):
+///   Frame -(KeypointSource)-> Keypoints -(JointPolicy)-> plan -(Descriptor)-> Signature
+///   Signature -(Distance, Gallery)-> IdentityScores -(Aggregator)-> sequence decision.
+/// Policies are public members; each has a nested Setting with in-class defaults. A policy
+/// that does not meet its contract gives one `reid:` message (core/concepts.hpp) and nothing else.
+/// Thread safety: `extract` is const and safe to call concurrently (each thread with its own
+/// Extraction when reusing one); changing the policies or the setting needs exclusive access.
+template <class KeypointSource, class Descriptor, class Distance = default_distance_t<Descriptor>,
+          class JointPolicy = TrackedJoints, class Aggregator = Vote>
+class SpsPipeline
+    : public std::conditional_t<detail::check_sps<KeypointSource, Descriptor, Distance, JointPolicy, Aggregator>(),
+                                detail::SpsPipelineImpl<KeypointSource, Descriptor, Distance, JointPolicy, Aggregator>,
+                                detail::InvalidSpsPipeline> {};
 
 }  // namespace reid
