@@ -526,4 +526,90 @@ TEST(SynthGenerator, OccluderHidesPartOfTheProbePerson) {
   }
 }
 
+// ---- pinned output ------------------------------------------------------------------------------
+
+/// FNV-1a 64 over raw bytes, chained through `h`.
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xCBF29CE484222325ull) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+  return h;
+}
+
+/// Hashes of the four outputs of a frame (floats by their bit patterns, NaN included).
+struct FrameHashes {
+  std::uint64_t rgb, depth, mask, skeleton;
+};
+
+FrameHashes hashes(const Frame& f) {
+  FrameHashes h{};
+  h.rgb = fnv1a(f.rgb.pixels.data(), f.rgb.pixels.size());
+  h.depth = fnv1a(f.depth.metres.data(), f.depth.metres.size() * sizeof(float));
+  h.mask = fnv1a(f.mask.pixels.data(), f.mask.pixels.size());
+  std::uint64_t s = 0xCBF29CE484222325ull;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(KinectV1::kCount); ++j) {
+    s = fnv1a(f.skeleton.position[j].data(), 3 * sizeof(float), s);
+    s = fnv1a(f.skeleton.pixel[j].data(), 2 * sizeof(float), s);
+    s = fnv1a(&f.skeleton.state[j], sizeof(JointState), s);
+  }
+  h.skeleton = s;
+  return h;
+}
+
+// The demo's figures and the README's numbers come from these frames: a refactoring of the
+// renderer must leave every byte as it was. The hashes were taken from the renderer before
+// people.hpp was split into detail/ (g++ 12, x86-64 SSE2; -O0 and -O3 agree). Floating-point
+// results may legitimately differ with FMA contraction (-march=native) or another libm, so the
+// pin holds only where it was taken.
+TEST(SynthGenerator, RenderedFramesAreBitIdenticalToThePinnedHashes) {
+#if !defined(__x86_64__) || defined(__FMA__) || !defined(__GLIBC__)
+  GTEST_SKIP() << "the pinned hashes were taken on x86-64 without FMA, with glibc's libm";
+#endif
+  struct Case {
+    const char* what;
+    Setting setting;
+    reid::IdentityId id;
+    SequenceKind kind;
+    int index;
+    FrameHashes expected;
+  };
+  Setting hard = small_setting();
+  hard.illumination_change = hard.occlusion = hard.back_views = true;
+  Setting no_background = small_setting();
+  no_background.background_depth = false;
+  no_background.seed = 7;
+  const Case cases[] = {
+      {"default 640x480, gallery",
+       Setting{},
+       0,
+       SequenceKind::kGallery,
+       0,
+       {0xF71443FAB38A6A25ull, 0x2820FBE03FA0300Cull, 0x2242558E4D64E9E8ull, 0xA6B6FFFDF03E2AB0ull}},
+      {"default 640x480, probe",
+       Setting{},
+       9,
+       SequenceKind::kProbe,
+       10,
+       {0x36F500767E556AFFull, 0x67CDCB1978C18D08ull, 0x49983C62177A20BEull, 0xB9155C2313E2A673ull}},
+      {"hard 320x240, probe",
+       hard,
+       3,
+       SequenceKind::kProbe,
+       7,
+       {0x2AD73F9703521BFBull, 0x7FCCD0977B8FB0ADull, 0xC5825BDB9ECD97CDull, 0x03CF2D80662DCC85ull}},
+      {"no background depth, seed 7",
+       no_background,
+       5,
+       SequenceKind::kProbe,
+       19,
+       {0xAB89CCB4BFC4AE4Eull, 0x9367F2DAFFB10DD0ull, 0x601F5E0B9ECB49DDull, 0x8EB7F9F043F287CCull}},
+  };
+  for (const Case& c : cases) {
+    const FrameHashes h = hashes(Generator(c.setting).frame(c.id, c.kind, c.index));
+    EXPECT_EQ(h.rgb, c.expected.rgb) << c.what << ": colour";
+    EXPECT_EQ(h.depth, c.expected.depth) << c.what << ": depth";
+    EXPECT_EQ(h.mask, c.expected.mask) << c.what << ": mask";
+    EXPECT_EQ(h.skeleton, c.expected.skeleton) << c.what << ": skeleton";
+  }
+}
+
 }  // namespace
