@@ -31,6 +31,7 @@ enum class ScaleProblem {
 
 /// The limits of check_skeleton_scale(). Defaults hold every real recording we have (see the
 /// tests) with wide margins; they are about units and axes, not about the person.
+/// A plain value type: safe to share between threads.
 struct ScaleLimits {
   /// Median joint distance from the camera above which positions are not metres. Depth sensors
   /// see people up to about 8 m (Kinect v2, 4.5 m for v1 and PrimeSense); millimetres put a
@@ -47,7 +48,7 @@ struct ScaleLimits {
   float inverted_fraction = 0.5f;
 };
 
-/// What check_skeleton_scale() measured, for messages and logs.
+/// What check_skeleton_scale() measured, for messages and logs. A plain value type.
 struct ScaleReport {
   static constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   ScaleProblem problem = ScaleProblem::kNone;

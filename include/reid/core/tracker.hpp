@@ -75,6 +75,7 @@ struct TrackerFrame {
 /// A read-only view of per-joint values in the tracker's own memory: `count` values, the first
 /// at `first`, each `stride_bytes` after the previous one (sizeof(T) for a plain array, the size
 /// of the tracker's joint struct for an array of structs). The memory must outlive the call.
+/// A view: concurrent reads are safe while nobody writes the tracker's memory.
 template <class T>
 struct TrackerValues {
   static_assert(std::is_trivially_copyable_v<T>, "reid: tracker values must be plain numbers or enums");
@@ -99,6 +100,7 @@ using TrackerStates = TrackerValues<S>;
 
 /// Per-joint positions: joint j's x, y and z are three consecutive floats starting at
 /// first + j * stride_bytes (3 * sizeof(float) for a plain float[3 * count] array).
+/// A view: concurrent reads are safe while nobody writes the tracker's memory.
 struct TrackerPositions {
   const float* first = nullptr;
   std::size_t count = 0;
