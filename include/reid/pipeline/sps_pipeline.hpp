@@ -14,6 +14,7 @@
 #include "reid/core/image_view.hpp"
 #include "reid/core/signature.hpp"
 #include "reid/core/skeleton.hpp"
+#include "reid/core/skeleton_check.hpp"
 #include "reid/distances/distance.hpp"
 #include "reid/joints/joint_policy.hpp"
 #include "reid/keypoints/skeleton_joints.hpp"
@@ -58,6 +59,11 @@ class SpsPipelineImpl {
     /// Refuse an image whose size differs from the camera's (kImageSizeMismatch): the joints
     /// would be projected with the wrong intrinsics. A camera of size 0 x 0 is not checked.
     bool check_image_size = true;
+    /// Refuse a skeleton that is not in metres with y down (kImplausibleScale, see
+    /// reid::check_skeleton_scale): millimetres or y up otherwise give "too far" on every
+    /// frame, or "ok" with meaningless signatures.
+    bool check_skeleton_scale = true;
+    ScaleLimits scale_limits;  ///< the limits of that check
   };
 
   KeypointSource keypoints;
@@ -109,6 +115,8 @@ class SpsPipelineImpl {
     if (setting.check_image_size && cam.width > 0 && cam.height > 0 &&
         (image.width != cam.width || image.height != cam.height))
       return ex.status = Status::kImageSizeMismatch;
+    if (setting.check_skeleton_scale && reid::check_skeleton_scale(skel, setting.scale_limits) != Status::kOk)
+      return ex.status = Status::kImplausibleScale;
     ex.keypoints = keypoints(skel, cam);
     if (setting.reject_flagged_frames) {
       if (ex.keypoints.flags.partly_outside) return ex.status = Status::kPersonOutOfImage;

@@ -26,7 +26,7 @@
 #include "reid/core/image_view.hpp"
 #include "reid/core/joint_set.hpp"
 #include "reid/core/skeleton.hpp"
-#include "reid/matching/gallery.hpp"
+#include "reid/core/identity_scores.hpp"
 #include "reid/synth/detail/body.hpp"
 #include "reid/synth/detail/look.hpp"
 #include "reid/synth/detail/noise.hpp"
