@@ -113,15 +113,18 @@ inline void expect_header(LineReader& r, std::string_view expected) {
 /// n_views_of_person,width,height", then one row per image (CRLF or LF line ends). The numeric
 /// columns must agree with the file name (PPPP_III.jpg).
 /// Throws reid::Error(source, line, what) for an empty file, another header, a wrong column
-/// count, a non-integer field, a file name that is not a crop name, or a disagreement.
+/// count, a non-integer field, a file name that is not a crop name, a disagreement, or more
+/// than `limits` allow (rows, lines, bytes).
 [[nodiscard]] inline std::vector<CaviarEntry> read_caviar_manifest(std::istream& in,
-                                                                   std::string source = std::string(kMemorySource)) {
-  LineReader r(in, std::move(source));
+                                                                   std::string source = std::string(kMemorySource),
+                                                                   const TextLimits& limits = {}) {
+  LineReader r(in, std::move(source), limits);
   detail::expect_header(r, "file,person_id,image_index,view_assumed,n_views_of_person,width,height");
   std::vector<CaviarEntry> out;
   while (r.next()) {
     if (detail::trim(r.line()).empty()) continue;
     const auto t = r.columns(7, ',', "file,person_id,image_index,view_assumed,n_views_of_person,width,height");
+    r.count_row("manifest rows");
     CaviarEntry e;
     e.file = detail::manifest_file(r, t[0]);
     const auto c = try_parse_caviar_name(e.file);
@@ -150,13 +153,15 @@ inline void expect_header(LineReader& r, std::string_view expected) {
 /// The numeric columns must agree with the file name (PPP_AAA_C.bmp).
 /// Throws reid::Error(source, line, what) as read_caviar_manifest.
 [[nodiscard]] inline std::vector<ViperEntry> read_viper_manifest(std::istream& in,
-                                                                 std::string source = std::string(kMemorySource)) {
-  LineReader r(in, std::move(source));
+                                                                 std::string source = std::string(kMemorySource),
+                                                                 const TextLimits& limits = {}) {
+  LineReader r(in, std::move(source), limits);
   detail::expect_header(r, "file,person_id,cam,original_folder,viewpoint_angle_deg,width,height");
   std::vector<ViperEntry> out;
   while (r.next()) {
     if (detail::trim(r.line()).empty()) continue;
     const auto t = r.columns(7, ',', "file,person_id,cam,original_folder,viewpoint_angle_deg,width,height");
+    r.count_row("manifest rows");
     ViperEntry e;
     e.file = detail::manifest_file(r, t[0]);
     const auto v = try_parse_viper_name(e.file);
@@ -181,27 +186,31 @@ inline void expect_header(LineReader& r, std::string_view expected) {
 }
 
 /// read_caviar_manifest over a file. Throws reid::Error(path, 0, "cannot open ...") when it cannot.
-[[nodiscard]] inline std::vector<CaviarEntry> read_caviar_manifest(const std::filesystem::path& path) {
+[[nodiscard]] inline std::vector<CaviarEntry> read_caviar_manifest(const std::filesystem::path& path,
+                                                                   const TextLimits& limits = {}) {
   auto in = open_input(path);
-  return read_caviar_manifest(in, path.string());
+  return read_caviar_manifest(in, path.string(), limits);
 }
 
 /// read_viper_manifest over a file. Throws reid::Error(path, 0, "cannot open ...") when it cannot.
-[[nodiscard]] inline std::vector<ViperEntry> read_viper_manifest(const std::filesystem::path& path) {
+[[nodiscard]] inline std::vector<ViperEntry> read_viper_manifest(const std::filesystem::path& path,
+                                                                 const TextLimits& limits = {}) {
   auto in = open_input(path);
-  return read_viper_manifest(in, path.string());
+  return read_viper_manifest(in, path.string(), limits);
 }
 
 /// The manifest readers over bytes in memory (for tests and fuzzing).
 [[nodiscard]] inline std::vector<CaviarEntry> parse_caviar_manifest(std::string_view text,
-                                                                    std::string source = std::string(kMemorySource)) {
+                                                                    std::string source = std::string(kMemorySource),
+                                                                    const TextLimits& limits = {}) {
   std::istringstream in{std::string(text)};
-  return read_caviar_manifest(in, std::move(source));
+  return read_caviar_manifest(in, std::move(source), limits);
 }
 [[nodiscard]] inline std::vector<ViperEntry> parse_viper_manifest(std::string_view text,
-                                                                  std::string source = std::string(kMemorySource)) {
+                                                                  std::string source = std::string(kMemorySource),
+                                                                  const TextLimits& limits = {}) {
   std::istringstream in{std::string(text)};
-  return read_viper_manifest(in, std::move(source));
+  return read_viper_manifest(in, std::move(source), limits);
 }
 
 }  // namespace reid::io

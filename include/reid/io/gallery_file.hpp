@@ -22,22 +22,26 @@
 //              popcount(mask) * dims elements: the packed rows, ascending joint order
 //   trailer    u64       FNV-1a 64 of every byte before it
 // Enrolling the signatures again in file order rebuilds the same identity order, so match()
-// returns identical scores. Files are written to "<path>.tmp" and renamed, so an interrupted
-// save never leaves a truncated gallery under the real name.
+// returns identical scores. save_gallery writes a new, exclusively created temporary file in the
+// same folder and renames it (detail::replace_file), so an interrupted save never leaves a
+// truncated gallery under the real name. load_gallery checks the size and the magic before it
+// reads anything else, and reads in bounded pieces: a huge or endless input (a 10 GB file of
+// zeros, /dev/zero) is refused at once, and running out of memory is a reid::Error.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <istream>
 #include <limits>
+#include <new>
+#include <optional>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <type_traits>
 #include <unordered_set>
 #include <vector>
@@ -46,6 +50,8 @@
 #include "reid/core/error.hpp"
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/signature.hpp"
+#include "reid/io/detail/binary.hpp"
+#include "reid/io/detail/file.hpp"
 #include "reid/io/text.hpp"
 #include "reid/matching/gallery.hpp"
 
@@ -53,8 +59,9 @@ namespace reid::io {
 
 inline constexpr std::string_view kGalleryMagic = "REIDGAL1";
 inline constexpr std::uint32_t kGalleryVersion = 1;
-inline constexpr std::uint32_t kMaxGalleryDims = 1u << 16;             ///< larger dims are refused
-inline constexpr std::size_t kMaxGalleryBytes = std::size_t{1} << 32;  ///< larger files are refused
+inline constexpr std::uint32_t kMaxGalleryDims = 1u << 16;  ///< larger dims are refused
+/// Larger files and streams are refused (before reading, when the size is known).
+inline constexpr std::size_t kMaxGalleryBytes = std::size_t{1} << 32;
 
 /// Element type of the stored rows.
 enum class GalleryElement : std::uint8_t { kF32 = 1, kU8 = 2 };
@@ -64,6 +71,7 @@ enum class GalleryElement : std::uint8_t { kF32 = 1, kU8 = 2 };
 }
 
 /// What a gallery file's header says (inspect_gallery reads it without knowing the types).
+/// A plain value.
 struct GalleryFileInfo {
   std::uint32_t version = 0;
   std::string descriptor;
@@ -79,18 +87,6 @@ struct GalleryFileInfo {
 };
 
 namespace detail {
-
-inline constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-inline constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-
-/// FNV-1a 64 of `bytes`, continuing from `h`.
-[[nodiscard]] constexpr std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = kFnvOffset) noexcept {
-  for (char c : bytes) {
-    h ^= static_cast<std::uint8_t>(c);
-    h *= kFnvPrime;
-  }
-  return h;
-}
 
 template <class T>
 struct gallery_element;
@@ -119,107 +115,65 @@ struct distance_name<D, std::void_t<decltype(D::kName)>> {
   static constexpr std::string_view value = D::kName;
 };
 
-/// Appends little-endian integers and floats to a byte string.
-class ByteWriter {
- public:
-  void u8(std::uint8_t v) { out_ += static_cast<char>(v); }
-  void u16(std::uint16_t v) { le(v, 2); }
-  void u32(std::uint32_t v) { le(v, 4); }
-  void u64(std::uint64_t v) { le(v, 8); }
-  void i32(std::int32_t v) { le(static_cast<std::uint32_t>(v), 4); }
-  void i64(std::int64_t v) { le(static_cast<std::uint64_t>(v), 8); }
-  void f32(float v) {
-    static_assert(std::numeric_limits<float>::is_iec559 && sizeof(float) == 4,
-                  "reid: gallery files need IEEE-754 floats");
-    std::uint32_t b = 0;
-    std::memcpy(&b, &v, 4);
-    u32(b);
-  }
-  void str(std::string_view s) {
-    u16(static_cast<std::uint16_t>(s.size()));
-    out_.append(s);
-  }
-  [[nodiscard]] std::string& bytes() noexcept { return out_; }
+/// Throws reid::Error(source, 0, what) unless `bytes` starts with the gallery magic (an empty
+/// input, another file, a truncated magic, another format generation each have their message).
+inline void check_gallery_magic(std::string_view bytes, const std::string& source) {
+  if (bytes.empty()) throw Error(source, 0, "empty file (expected a reid gallery, magic REIDGAL1)");
+  if (bytes.substr(0, 7) != kGalleryMagic.substr(0, 7))
+    throw Error(source, 0, "not a reid gallery file (the magic is not " + std::string(kGalleryMagic) + ")");
+  if (bytes.size() < kGalleryMagic.size()) throw Error(source, 0, "truncated: the file ends inside the magic");
+  if (bytes.substr(0, 8) != kGalleryMagic)
+    throw Error(source, 0,
+                "unsupported gallery format " + quote(bytes.substr(0, 8)) + ", this reader knows " +
+                    std::string(kGalleryMagic));
+}
 
- private:
-  void le(std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) out_ += static_cast<char>(static_cast<std::uint8_t>(v >> (8 * i)));
+/// The bytes of a gallery stream, read without trusting it: when `known_size` (a regular file's
+/// size) is given it is checked against kMaxGalleryBytes before anything is read; the magic is
+/// checked on the first 8 bytes before the rest is read; the rest comes in pieces of at most
+/// kReadPiece bytes, never more than kMaxGalleryBytes in all; running out of memory is a
+/// reid::Error(source, 0, "out of memory ...").
+[[nodiscard]] inline std::string read_gallery_bytes(std::istream& in, const std::string& source,
+                                                    std::optional<std::uintmax_t> known_size = std::nullopt) {
+  if (known_size && *known_size > kMaxGalleryBytes)
+    throw Error(source, 0,
+                "file of " + std::to_string(*known_size) + " bytes is larger than kMaxGalleryBytes (" +
+                    std::to_string(kMaxGalleryBytes) + "): not a gallery this reader loads");
+  std::string bytes;
+  std::streambuf* buf = in.rdbuf();
+  if (buf != nullptr) {
+    char magic[8];
+    std::size_t got = 0;
+    while (got < sizeof magic) {
+      const std::streamsize n = buf->sgetn(magic + got, static_cast<std::streamsize>(sizeof magic - got));
+      if (n <= 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    check_gallery_magic(std::string_view(magic, got), source);
+    try {
+      if (known_size) bytes.reserve(static_cast<std::size_t>(*known_size));
+    } catch (const std::bad_alloc&) {
+      throw Error(source, 0, "out of memory: cannot hold the " + std::to_string(*known_size) + " bytes of the file");
+    } catch (const std::length_error&) {
+      throw Error(source, 0, "out of memory: cannot hold the " + std::to_string(*known_size) + " bytes of the file");
+    }
+    bytes.append(magic, got);
+    read_bounded(in, bytes, source, kMaxGalleryBytes, "kMaxGalleryBytes");
   }
-  std::string out_;
-};
+  if (bytes.empty()) check_gallery_magic(bytes, source);
+  return bytes;
+}
 
-/// Reads little-endian values from bytes; every overrun is a reid::Error naming the field.
-class ByteReader {
- public:
-  ByteReader(std::string_view b, const std::string& source) : b_(b), source_(source) {}
-  [[nodiscard]] std::size_t pos() const noexcept { return pos_; }
-  [[nodiscard]] std::size_t left() const noexcept { return b_.size() - pos_; }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(source_, 0, "at byte " + std::to_string(pos_) + ": " + what);
-  }
-  /// An n-byte little-endian unsigned integer, 1 <= n <= 8.
-  std::uint64_t le(int n, const char* what) {
-    REID_CHECK(n >= 1 && n <= 8, "ByteReader::le reads 1 to 8 bytes");
-    need(static_cast<std::size_t>(n), what);
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i)
-      v |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b_[pos_ + static_cast<std::size_t>(i)])) << (8 * i);
-    pos_ += static_cast<std::size_t>(n);
-    return v;
-  }
-  void skip(std::size_t n, const char* what) {
-    need(n, what);
-    pos_ += n;
-  }
-  std::uint8_t u8(const char* what) { return static_cast<std::uint8_t>(le(1, what)); }
-  std::uint32_t u32(const char* what) { return static_cast<std::uint32_t>(le(4, what)); }
-  std::uint64_t u64(const char* what) { return le(8, what); }
-  std::int32_t i32(const char* what) {
-    const std::uint32_t u = u32(what);
-    std::int32_t v = 0;
-    std::memcpy(&v, &u, 4);  // two's complement, without implementation-defined conversions
-    return v;
-  }
-  std::int64_t i64(const char* what) {
-    const std::uint64_t u = u64(what);
-    std::int64_t v = 0;
-    std::memcpy(&v, &u, 8);
-    return v;
-  }
-  float f32(const char* what) {
-    const std::uint32_t u = u32(what);
-    float v = 0.f;
-    std::memcpy(&v, &u, 4);
-    return v;
-  }
-  std::string str(const char* what, bool allow_empty) {
-    const auto n = static_cast<std::size_t>(le(2, what));
-    if (n > 255 || (n == 0 && !allow_empty))
-      fail(std::string(what) + ": length " + std::to_string(n) + " (expected 1..255)");
-    need(n, what);
-    std::string s(b_.substr(pos_, n));
-    for (char c : s)
-      if (c < 0x20 || c > 0x7e) fail(std::string(what) + ": not printable ASCII: " + quote(s));
-    pos_ += n;
-    return s;
-  }
-
- private:
-  void need(std::size_t n, const char* what) const {
-    if (left() < n)
-      fail(std::string("truncated: ") + what + " needs " + std::to_string(n) + " bytes, " + std::to_string(left()) +
-           " left");
-  }
-  std::string_view b_;
-  const std::string& source_;
-  std::size_t pos_ = 0;
-};
-
-[[nodiscard]] inline bool printable_name(std::string_view s, bool allow_empty) noexcept {
-  if (s.size() > 255 || (s.empty() && !allow_empty)) return false;
-  for (char c : s)
-    if (c < 0x20 || c > 0x7e) return false;
-  return true;
+/// Enrols a signature read from a file; a refusal (Status other than kOk, e.g. kLengthMismatch
+/// or kNonFiniteDescriptor) is a reid::Error(source, 0, what) naming the signature's index, its
+/// identity and the reason, never a signature dropped in silence.
+template <class G>
+void enrol_loaded(G& g, IdentityId id, typename G::signature_type sig, std::uint64_t index, const std::string& source) {
+  const Status st = g.enrol(id, std::move(sig));
+  if (st != Status::kOk)
+    throw Error(source, 0,
+                "signature " + std::to_string(index) + " (identity " + std::to_string(id) +
+                    ") was refused by the gallery: " + reid::to_string(st));
 }
 
 }  // namespace detail
@@ -227,17 +181,11 @@ class ByteReader {
 /// Checks the magic, the version and the checksum, and reads the header. Does not need the types:
 /// use it to find out what a file holds. Throws reid::Error(source, 0, "at byte N: what") for a
 /// file that is not a reid gallery, another format version, a checksum mismatch (a truncated or
-/// corrupted file), an unknown element type, absurd dims or counts.
+/// corrupted file), an unknown element type, absurd dims or counts, a min_common_joints outside
+/// 1..joint count.
 [[nodiscard]] inline GalleryFileInfo inspect_gallery(std::string_view bytes,
                                                      const std::string& source = std::string(kMemorySource)) {
-  if (bytes.empty()) throw Error(source, 0, "empty file (expected a reid gallery, magic REIDGAL1)");
-  if (bytes.substr(0, 7) != kGalleryMagic.substr(0, 7))
-    throw Error(source, 0, "not a reid gallery file (the magic is not " + std::string(kGalleryMagic) + ")");
-  if (bytes.size() < kGalleryMagic.size()) throw Error(source, 0, "truncated: the file ends inside the magic");
-  if (bytes.substr(0, 8) != kGalleryMagic)
-    throw Error(source, 0,
-                "unsupported gallery format " + detail::quote(bytes.substr(0, 8)) + ", this reader knows " +
-                    std::string(kGalleryMagic));
+  detail::check_gallery_magic(bytes, source);
   detail::ByteReader r(bytes, source);
   (void)r.le(8, "magic");
   GalleryFileInfo info;
@@ -276,6 +224,9 @@ class ByteReader {
   if (joints < 1 || joints > 32) h.fail("joint count " + std::to_string(joints) + " outside 1..32");
   info.joints = static_cast<int>(joints);
   info.min_common_joints = h.i32("min_common_joints");
+  if (info.min_common_joints < 1 || info.min_common_joints > info.joints)
+    h.fail("min_common_joints " + std::to_string(info.min_common_joints) + " outside 1.." +
+           std::to_string(info.joints) + " (the joint count)");
   info.identities = h.u64("identity count");
   info.signatures = h.u64("signature count");
   info.body_offset = h.pos();
@@ -299,8 +250,8 @@ class ByteReader {
 
 /// Serialises a gallery (see the format at the top of this header). `descriptor` names the
 /// descriptor that made the rows (1..255 printable ASCII, e.g. "sift"); load_gallery checks it.
-/// Throws reid::Error(source, 0, what) for a bad descriptor name or a non-finite float row element
-/// (such a file could not be loaded back).
+/// Throws reid::Error(source, 0, what) for a bad descriptor name, a non-finite float row element
+/// or a Setting::min_common_joints outside 1..JS::kCount (such a file could not be loaded back).
 template <class T, class JS, class Dist>
 [[nodiscard]] std::string serialize_gallery(const Gallery<T, JS, Dist>& g, std::string_view descriptor,
                                             const std::string& source = std::string(kMemorySource)) {
@@ -317,6 +268,10 @@ template <class T, class JS, class Dist>
     throw Error(source, 0,
                 "descriptor name must be 1..255 printable ASCII characters, got " + detail::quote(descriptor));
   static_assert(dist_name.size() <= 255 && JS::kName.size() <= 255, "reid: names longer than 255 characters");
+  if (g.setting().min_common_joints < 1 || g.setting().min_common_joints > JS::kCount)
+    throw Error(source, 0,
+                "Setting::min_common_joints " + std::to_string(g.setting().min_common_joints) + " outside 1.." +
+                    std::to_string(JS::kCount) + " (the joint count); refusing to save");
   detail::ByteWriter w;
   w.bytes().append(kGalleryMagic);
   w.u32(kGalleryVersion);
@@ -358,31 +313,15 @@ void write_gallery(std::ostream& out, const Gallery<T, JS, Dist>& g, std::string
   if (!out) throw Error(source, 0, "write failed");
 }
 
-/// Saves a gallery to `path` (through "<path>.tmp" and a rename). Throws reid::Error(path, 0, what)
-/// when the file cannot be written, and as serialize_gallery.
+/// Saves a gallery to `path`: written to a new temporary file in the same folder, created
+/// exclusively and never through a link, then renamed over `path` (see detail::replace_file; not
+/// fsync'ed yet). Throws reid::Error(path, 0, what) with the operating system's reason when the
+/// temporary cannot be created, written or closed or the rename fails (the temporary is removed
+/// then), for a path with a NUL byte, and as serialize_gallery.
 template <class T, class JS, class Dist>
 void save_gallery(const std::filesystem::path& path, const Gallery<T, JS, Dist>& g, std::string_view descriptor) {
-  const std::string bytes = serialize_gallery(g, descriptor, path.string());
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path.string(), 0, "cannot open " + tmp.string() + " for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(path.string(), 0, "write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string(), 0, "cannot replace the file: " + ec.message());
-  }
+  detail::refuse_nul(path);
+  detail::replace_file(path, serialize_gallery(g, descriptor, path.string()));
 }
 
 /// Loads a gallery from bytes. The file must hold the configuration of the requested type:
@@ -393,10 +332,16 @@ void save_gallery(const std::filesystem::path& path, const Gallery<T, JS, Dist>&
 /// Throws reid::Error(source, 0, what) for everything inspect_gallery refuses, a configuration
 /// mismatch, a joint mask that is empty or beyond the joint set, a non-finite float element, an
 /// identity count that disagrees with the signatures, or bytes left after the last signature.
+/// Running out of memory while the gallery is built is a reid::Error(source, 0, "out of memory ...").
 template <class T, class JS, class Dist = typename reid::detail::default_distance<T>::type>
 [[nodiscard]] Gallery<T, JS, Dist> parse_gallery(std::string_view bytes, std::string_view descriptor, int dims = -1,
                                                  const std::string& source = std::string(kMemorySource),
-                                                 Dist dist = Dist{}) {
+                                                 Dist dist = Dist{});
+
+namespace detail {
+template <class T, class JS, class Dist>
+[[nodiscard]] Gallery<T, JS, Dist> parse_gallery_unguarded(std::string_view bytes, std::string_view descriptor,
+                                                           int dims, const std::string& source, Dist dist) {
   static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint8_t>,
                 "reid: gallery files store float (f32) or std::uint8_t (u8) rows only");
   static_assert(detail::has_joint_set_name<JS>::value,
@@ -455,36 +400,50 @@ template <class T, class JS, class Dist = typename reid::detail::default_distanc
         r.fail("more distinct identities than the header's " + std::to_string(info.identities));
       seen.insert(id);
     }
-    if (g.enrol(id, std::move(sig)) != Status::kOk)
-      r.fail("signature " + std::to_string(i) + " was refused by the gallery");
+    detail::enrol_loaded(g, id, std::move(sig), i, source);
   }
   if (seen.size() != info.identities)
     r.fail(std::to_string(seen.size()) + " distinct identities, the header says " + std::to_string(info.identities));
   if (r.left() != 0) r.fail(std::to_string(r.left()) + " bytes after the last signature");
   return g;
 }
+}  // namespace detail
 
-/// parse_gallery over a stream (at most kMaxGalleryBytes are read).
+template <class T, class JS, class Dist>
+[[nodiscard]] Gallery<T, JS, Dist> parse_gallery(std::string_view bytes, std::string_view descriptor, int dims,
+                                                 const std::string& source, Dist dist) {
+  try {
+    return detail::parse_gallery_unguarded<T, JS, Dist>(bytes, descriptor, dims, source, dist);
+  } catch (const std::bad_alloc&) {
+    throw Error(source, 0, "out of memory while building the gallery of " + std::to_string(bytes.size()) + " bytes");
+  }
+}
+
+/// parse_gallery over a stream: the magic is checked on the first 8 bytes, the rest is read in
+/// bounded pieces, at most kMaxGalleryBytes (see detail::read_gallery_bytes).
 template <class T, class JS, class Dist = typename reid::detail::default_distance<T>::type>
 [[nodiscard]] Gallery<T, JS, Dist> read_gallery(std::istream& in, std::string_view descriptor, int dims = -1,
                                                 const std::string& source = std::string(kMemorySource),
                                                 Dist dist = Dist{}) {
-  return parse_gallery<T, JS, Dist>(detail::slurp(in, source, kMaxGalleryBytes), descriptor, dims, source, dist);
+  return parse_gallery<T, JS, Dist>(detail::read_gallery_bytes(in, source), descriptor, dims, source, dist);
 }
 
-/// Loads a gallery saved by save_gallery; see parse_gallery for the checks. Throws
-/// reid::Error(path, 0, "cannot open ...") when the file cannot be opened.
+/// Loads a gallery saved by save_gallery; see parse_gallery for the checks. A regular file larger
+/// than kMaxGalleryBytes or not starting with the magic is refused before the rest is read;
+/// devices and pipes (/dev/zero) are read in bounded pieces. Throws reid::Error(path, 0,
+/// "cannot open ...") when the file cannot be opened, and for a path with a NUL byte.
 template <class T, class JS, class Dist = typename reid::detail::default_distance<T>::type>
 [[nodiscard]] Gallery<T, JS, Dist> load_gallery(const std::filesystem::path& path, std::string_view descriptor,
                                                 int dims = -1, Dist dist = Dist{}) {
   auto in = open_input(path);
-  return read_gallery<T, JS, Dist>(in, descriptor, dims, path.string(), dist);
+  return parse_gallery<T, JS, Dist>(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)),
+                                    descriptor, dims, path.string(), dist);
 }
 
-/// inspect_gallery over a file.
+/// inspect_gallery over a file (read as load_gallery reads it).
 [[nodiscard]] inline GalleryFileInfo inspect_gallery_file(const std::filesystem::path& path) {
   auto in = open_input(path);
-  return inspect_gallery(detail::slurp(in, path.string(), kMaxGalleryBytes), path.string());
+  return inspect_gallery(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)), path.string());
 }
 
 }  // namespace reid::io

@@ -5,7 +5,8 @@
 // The pieces every text reader of reid::io shares: a bounded line reader that counts lines and
 // turns every problem into a reid::Error naming the source and the line, locale-independent
 // number parsing, and opening a file with a readable error. Hostile input never makes these
-// allocate more than one line of at most `max_line` bytes, crash or print.
+// allocate more than one line of at most TextLimits::max_line_bytes, crash or print, and an
+// endless input (a pipe, /dev/zero, endless blank lines) ends in a reid::Error naming the limit.
 
 #include <charconv>
 #include <cmath>
@@ -23,6 +24,8 @@
 #include <vector>
 
 #include "reid/core/error.hpp"
+#include "reid/io/detail/file.hpp"
+#include "reid/io/detail/quote.hpp"
 
 namespace reid::io {
 
@@ -30,26 +33,26 @@ namespace reid::io {
 inline constexpr std::string_view kMemorySource = "<memory>";
 /// Default longest accepted line, in bytes (the longest real line, UTKinect, is 642 bytes).
 inline constexpr std::size_t kMaxLineLength = std::size_t{1} << 16;
+/// Default most lines read from one input, blank ones included (the longest real file,
+/// UTKinect joints_s09_e01.txt, has 1389).
+inline constexpr std::size_t kMaxTextLines = std::size_t{1} << 22;
+/// Default most bytes read from one input (the largest real text file is under 1 MiB).
+inline constexpr std::uint64_t kMaxTextBytes = std::uint64_t{1} << 30;
+/// Default most records (skeleton rows, manifest entries, action labels) one reader returns:
+/// 262144 skeleton rows are 2.4 hours at 30 Hz.
+inline constexpr std::size_t kMaxTextRows = std::size_t{1} << 18;
+
+/// The limits every text reader of reid::io enforces, so that no input (an endless stream of
+/// valid rows or of blank lines, a binary file, /dev/zero) grows memory or time without bound.
+/// Exceeding one is a reid::Error naming the source, the line, the limit and this setting.
+struct TextLimits {
+  std::size_t max_line_bytes = kMaxLineLength;  ///< longest line, in bytes without its line end
+  std::size_t max_lines = kMaxTextLines;        ///< most lines read, blank ones included (bounds the time)
+  std::uint64_t max_bytes = kMaxTextBytes;      ///< most bytes read (bounds the time of long lines)
+  std::size_t max_rows = kMaxTextRows;          ///< most records returned (bounds the memory)
+};
 
 namespace detail {
-
-/// `s` made safe to quote in an error: printable ASCII kept, other bytes as \xNN, at most `max` bytes.
-[[nodiscard]] inline std::string quote(std::string_view s, std::size_t max = 40) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < max; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\\' && c != '\'') {
-      out += static_cast<char>(c);
-    } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15u];
-    }
-  }
-  if (s.size() > max) out += "...";
-  return out + "'";
-}
 
 [[nodiscard]] constexpr bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
 
@@ -142,27 +145,13 @@ namespace detail {
   return s == std::string_view::npos ? p : p.substr(s + 1);
 }
 
-/// Reads at most `cap` bytes of a stream; Error when there are more.
-[[nodiscard]] inline std::string slurp(std::istream& in, const std::string& source, std::size_t cap) {
-  std::string out;
-  std::streambuf* buf = in.rdbuf();
-  if (buf == nullptr) return out;
-  char chunk[4096];
-  for (;;) {
-    const std::streamsize n = buf->sgetn(chunk, sizeof chunk);
-    if (n <= 0) break;
-    if (out.size() + static_cast<std::size_t>(n) > cap)
-      throw Error(source, 0, "file larger than " + std::to_string(cap) + " bytes");
-    out.append(chunk, static_cast<std::size_t>(n));
-  }
-  return out;
-}
-
 }  // namespace detail
 
 /// Opens `path` for reading (binary mode, so CR bytes reach the parsers, which accept CRLF).
-/// Throws reid::Error(path, 0, "cannot open ...") when it is absent, a directory or unreadable.
+/// Throws reid::Error(path, 0, "cannot open ...") when it is absent, a directory or unreadable,
+/// and reid::Error(path with \x00, 0, "the path holds a NUL byte ...") for an embedded NUL.
 [[nodiscard]] inline std::ifstream open_input(const std::filesystem::path& path) {
+  detail::refuse_nul(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path.string(), 0, "cannot open: is a directory");
   std::ifstream in(path, std::ios::binary);
@@ -173,14 +162,20 @@ namespace detail {
   return in;
 }
 
-/// Reads a text stream line by line, bounded: a line longer than `max_line` bytes is an error,
-/// not an allocation. Accepts LF and CRLF line ends and a UTF-8 byte-order mark on line 1.
-/// Every error it raises names the source and the 1-based number of the current line.
+/// Reads a text stream line by line, bounded by TextLimits: a line longer than max_line_bytes is
+/// an error, not an allocation; more than max_lines lines or max_bytes bytes is an error, not an
+/// endless loop; count_row() refuses more than max_rows records. Accepts LF and CRLF line ends
+/// and a UTF-8 byte-order mark on line 1. Every error it raises names the source and the 1-based
+/// number of the current line. Not thread-safe: one reader per stream and thread.
 class LineReader {
  public:
+  /// Reads `in` under `limits`; `source` names it in errors.
+  LineReader(std::istream& in, std::string source, const TextLimits& limits)
+      : in_(in), source_(std::move(source)), limits_(limits) {}
+  /// Reads `in` under the default limits, with lines of at most `max_line` bytes.
   explicit LineReader(std::istream& in, std::string source = std::string(kMemorySource),
                       std::size_t max_line = kMaxLineLength)
-      : in_(in), source_(std::move(source)), max_line_(max_line) {}
+      : LineReader(in, std::move(source), TextLimits{max_line}) {}
 
   /// Reads the next line; false at the end of the input (number() is then the line that would
   /// have come next, so "empty file" is reported at line 1).
@@ -198,11 +193,18 @@ class LineReader {
         if (!any) return false;
         break;
       }
+      if (!any && number_ > limits_.max_lines)
+        fail("more than " + std::to_string(limits_.max_lines) +
+             " lines (TextLimits::max_lines; pass a larger limit to read longer input)");
       any = true;
+      if (++bytes_ > limits_.max_bytes)
+        fail("more than " + std::to_string(limits_.max_bytes) +
+             " bytes (TextLimits::max_bytes; pass a larger limit to read longer input)");
       const char ch = Traits::to_char_type(c);
       if (ch == '\n') break;
-      if (line_.size() >= max_line_)
-        fail("line longer than " + std::to_string(max_line_) + " bytes (not a text file of this kind?)");
+      if (line_.size() >= limits_.max_line_bytes)
+        fail("line longer than " + std::to_string(limits_.max_line_bytes) +
+             " bytes (not a text file of this kind? TextLimits::max_line_bytes raises the limit)");
       line_ += ch;
     }
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
@@ -218,6 +220,16 @@ class LineReader {
   /// (a truncated file, when the line is also short).
   [[nodiscard]] bool missing_newline() const noexcept { return missing_newline_; }
   [[nodiscard]] const std::string& source() const noexcept { return source_; }
+  /// The limits this reader enforces.
+  [[nodiscard]] const TextLimits& limits() const noexcept { return limits_; }
+
+  /// Counts one more record of the reader's result; throws reid::Error(source, current line,
+  /// what) when that makes more than TextLimits::max_rows. `what` names the records ("skeleton rows").
+  void count_row(const char* what = "rows") {
+    if (++rows_ > limits_.max_rows)
+      fail("more than " + std::to_string(limits_.max_rows) + " " + what +
+           " (TextLimits::max_rows; pass a larger limit to read more)");
+  }
 
   /// Throws reid::Error(source, current line, what).
   [[noreturn]] void fail(const std::string& what) const { throw Error(source_, number_, what); }
@@ -259,9 +271,11 @@ class LineReader {
  private:
   std::istream& in_;
   std::string source_;
-  std::size_t max_line_;
+  TextLimits limits_;
   std::string line_;
   std::size_t number_ = 0;
+  std::uint64_t bytes_ = 0;
+  std::size_t rows_ = 0;
   bool missing_newline_ = false;
 };
 

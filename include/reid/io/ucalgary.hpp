@@ -105,12 +105,14 @@ struct UCalgaryRun {
 /// Throws reid::Error(source, line, what) for an empty file (the known case is
 /// sub21/Run4/subject21_Seq_4_Gen_M_GeometricPositions_AR.csv), a header without 62 columns or
 /// that is numeric (a missing header), no frame rows, a wrong column count, a truncated last
-/// line, an empty, non-numeric or non-finite field, or an overlong line. Blank lines are skipped.
-[[nodiscard]] inline std::vector<UCalgaryFrame> read_ucalgary_positions(
-    std::istream& in, std::string source = std::string(kMemorySource)) {
+/// line, an empty, non-numeric or non-finite field, an overlong line, or more than `limits`
+/// allow (frame rows, lines, bytes). Blank lines are skipped.
+[[nodiscard]] inline std::vector<UCalgaryFrame> read_ucalgary_positions(std::istream& in,
+                                                                        std::string source = std::string(kMemorySource),
+                                                                        const TextLimits& limits = {}) {
   constexpr std::size_t kJointCols = 3 * static_cast<std::size_t>(UCalgary18::kCount);
   constexpr std::size_t kCols = kJointCols + kUCalgaryExtras;
-  LineReader r(in, std::move(source));
+  LineReader r(in, std::move(source), limits);
   if (!r.next()) r.fail("empty file (expected a header line and 120 frame rows)");
   {
     const auto h = r.columns(kCols, ',', "header: 18 joints x (X, Y, Z), then 8 distances");
@@ -120,6 +122,7 @@ struct UCalgaryRun {
   while (r.next()) {
     if (detail::trim(r.line()).empty()) continue;
     const auto t = r.columns(kCols, ',', "18 joints x (X, Y, Z), then 8 distances");
+    r.count_row("frame rows");
     UCalgaryFrame f;
     for (std::size_t c = 0; c < kCols; ++c)
       if (t[c].empty()) r.fail("column " + std::to_string(c + 1) + ": empty field");
@@ -140,16 +143,17 @@ struct UCalgaryRun {
 }
 
 /// read_ucalgary_positions over a file. Throws reid::Error(path, 0, "cannot open ...") when it cannot.
-[[nodiscard]] inline std::vector<UCalgaryFrame> read_ucalgary_positions(const std::filesystem::path& path) {
+[[nodiscard]] inline std::vector<UCalgaryFrame> read_ucalgary_positions(const std::filesystem::path& path,
+                                                                        const TextLimits& limits = {}) {
   auto in = open_input(path);
-  return read_ucalgary_positions(in, path.string());
+  return read_ucalgary_positions(in, path.string(), limits);
 }
 
 /// read_ucalgary_positions over bytes in memory (for tests and fuzzing).
 [[nodiscard]] inline std::vector<UCalgaryFrame> parse_ucalgary_positions(
-    std::string_view text, std::string source = std::string(kMemorySource)) {
+    std::string_view text, std::string source = std::string(kMemorySource), const TextLimits& limits = {}) {
   std::istringstream in{std::string(text)};
-  return read_ucalgary_positions(in, std::move(source));
+  return read_ucalgary_positions(in, std::move(source), limits);
 }
 
 }  // namespace reid::io

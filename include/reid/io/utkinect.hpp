@@ -93,17 +93,20 @@ namespace detail {
 /// skeleton rows for one frame id in every file); both rows are kept.
 /// Throws reid::Error(source, line, what) for an empty file, a wrong column count, a truncated
 /// last line, a non-numeric or non-finite coordinate, a negative or non-integer frame id, or a
-/// line longer than kMaxLineLength. Blank lines are skipped.
+/// line longer than TextLimits::max_line_bytes, and for more than `limits` allow (rows, lines,
+/// bytes). Blank lines are skipped.
 [[nodiscard]] inline std::vector<UtkFrame> read_utkinect_joints(std::istream& in,
-                                                                std::string source = std::string(kMemorySource)) {
+                                                                std::string source = std::string(kMemorySource),
+                                                                const TextLimits& limits = {}) {
   constexpr std::size_t kCols = 1 + 3 * static_cast<std::size_t>(KinectV1::kCount);
-  LineReader r(in, std::move(source));
+  LineReader r(in, std::move(source), limits);
   std::vector<UtkFrame> frames;
   bool any_line = false;
   while (r.next()) {
     any_line = true;
     if (detail::trim(r.line()).empty()) continue;
     const auto t = r.columns(kCols, 0, "frame id, then 20 joints x (x, y, z)");
+    r.count_row("skeleton rows");
     UtkFrame f;
     f.frame = static_cast<int>(r.integer(t[0], 1, 0, std::numeric_limits<int>::max()));
     for (int j = 0; j < KinectV1::kCount; ++j) {
@@ -122,26 +125,30 @@ namespace detail {
 }
 
 /// read_utkinect_joints over a file. Throws reid::Error(path, 0, "cannot open ...") when it cannot.
-[[nodiscard]] inline std::vector<UtkFrame> read_utkinect_joints(const std::filesystem::path& path) {
+[[nodiscard]] inline std::vector<UtkFrame> read_utkinect_joints(const std::filesystem::path& path,
+                                                                const TextLimits& limits = {}) {
   auto in = open_input(path);
-  return read_utkinect_joints(in, path.string());
+  return read_utkinect_joints(in, path.string(), limits);
 }
 
 /// read_utkinect_joints over bytes in memory (for tests and fuzzing).
 [[nodiscard]] inline std::vector<UtkFrame> parse_utkinect_joints(std::string_view text,
-                                                                 std::string source = std::string(kMemorySource)) {
+                                                                 std::string source = std::string(kMemorySource),
+                                                                 const TextLimits& limits = {}) {
   std::istringstream in{std::string(text)};
-  return read_utkinect_joints(in, std::move(source));
+  return read_utkinect_joints(in, std::move(source), limits);
 }
 
 /// Reads actionLabel.txt (or actionLabel_modified.txt): blocks of a line "sXX_eYY" followed by
 /// lines "action: start end" (frame ids; "NaN" for an unknown one -> empty optional).
 /// Throws reid::Error(source, line, what) for an empty file, an action line before any block, a
 /// malformed block name or action line, a duplicated block, a start after its end, or a block
-/// without actions. Blank lines and trailing blanks are accepted.
+/// without actions, and for more than `limits` allow (blocks and actions count as rows).
+/// Blank lines and trailing blanks are accepted.
 [[nodiscard]] inline std::vector<UtkLabels> read_utkinect_labels(std::istream& in,
-                                                                 std::string source = std::string(kMemorySource)) {
-  LineReader r(in, std::move(source));
+                                                                 std::string source = std::string(kMemorySource),
+                                                                 const TextLimits& limits = {}) {
+  LineReader r(in, std::move(source), limits);
   std::vector<UtkLabels> out;
   bool any_line = false;
   std::size_t block_line = 0;
@@ -163,6 +170,7 @@ namespace detail {
       if (!seq)
         r.fail("expected a block name sXX_eYY or an action line 'name: start end', found " + detail::quote(line));
       check_block_has_actions();
+      r.count_row("label blocks and actions");
       for (const auto& b : out)
         if (b.sequence == *seq) r.fail("duplicated block " + detail::quote(line));
       out.push_back(UtkLabels{*seq, {}});
@@ -170,6 +178,7 @@ namespace detail {
       continue;
     }
     if (out.empty()) r.fail("action line before the first sXX_eYY block");
+    r.count_row("label blocks and actions");
     const std::string_view name = detail::trim(line.substr(0, colon));
     if (name.empty()) r.fail("action line without an action name");
     for (char c : name)
@@ -191,16 +200,18 @@ namespace detail {
 }
 
 /// read_utkinect_labels over a file. Throws reid::Error(path, 0, "cannot open ...") when it cannot.
-[[nodiscard]] inline std::vector<UtkLabels> read_utkinect_labels(const std::filesystem::path& path) {
+[[nodiscard]] inline std::vector<UtkLabels> read_utkinect_labels(const std::filesystem::path& path,
+                                                                 const TextLimits& limits = {}) {
   auto in = open_input(path);
-  return read_utkinect_labels(in, path.string());
+  return read_utkinect_labels(in, path.string(), limits);
 }
 
 /// read_utkinect_labels over bytes in memory (for tests and fuzzing).
 [[nodiscard]] inline std::vector<UtkLabels> parse_utkinect_labels(std::string_view text,
-                                                                  std::string source = std::string(kMemorySource)) {
+                                                                  std::string source = std::string(kMemorySource),
+                                                                  const TextLimits& limits = {}) {
   std::istringstream in{std::string(text)};
-  return read_utkinect_labels(in, std::move(source));
+  return read_utkinect_labels(in, std::move(source), limits);
 }
 
 }  // namespace reid::io

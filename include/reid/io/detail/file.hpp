@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the reid developers
+#pragma once
+
+// File-system plumbing of reid::io: refusing paths the C library would silently shorten,
+// reading a stream in bounded pieces, and replacing a file through an exclusively created
+// temporary (POSIX open with O_CREAT | O_EXCL | O_NOFOLLOW) and a rename.
+// Every failure is a reid::Error naming the file and the operating system's reason.
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <new>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+#define REID_IO_POSIX 1
+#else
+#define REID_IO_POSIX 0
+#endif
+
+#include "reid/core/error.hpp"
+#include "reid/io/detail/quote.hpp"
+
+namespace reid::io::detail {
+
+/// Bytes read from a stream at a time by read_bounded: what a hostile input can make a reader
+/// allocate beyond the bytes it really sent.
+inline constexpr std::size_t kReadPiece = std::size_t{1} << 20;
+
+/// `p` as it is shown in errors: printable ASCII kept, other bytes (a NUL among them) as \xNN.
+[[nodiscard]] inline std::string path_text(const std::filesystem::path& p) { return escape(p.string(), 4096); }
+
+/// Throws reid::Error(path, 0, what) when `p` holds a NUL byte: the operating system would open
+/// the path up to the NUL ("good.reidgal\0.evil" opens good.reidgal), which is never what was meant.
+inline void refuse_nul(const std::filesystem::path& p) {
+  const auto& n = p.native();
+  const std::size_t at = n.find(std::filesystem::path::value_type{0});
+  if (at != std::filesystem::path::string_type::npos)
+    throw Error(path_text(p), 0,
+                "the path holds a NUL byte at offset " + std::to_string(at) +
+                    "; refusing it (the operating system would use the shorter path before the NUL)");
+}
+
+/// The size of `p` when it is a regular file (not a pipe, a device such as /dev/zero or a socket).
+[[nodiscard]] inline std::optional<std::uintmax_t> regular_file_size(const std::filesystem::path& p) noexcept {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec) || ec) return std::nullopt;
+  const std::uintmax_t n = std::filesystem::file_size(p, ec);
+  if (ec) return std::nullopt;
+  return n;
+}
+
+/// Appends the rest of `in` to `out` in pieces of at most kReadPiece bytes, never letting `out`
+/// grow beyond `cap` bytes. Throws reid::Error(source, 0, what) when there is more, naming
+/// `limit_name` (the setting or constant to raise), and when memory runs out (instead of
+/// letting std::bad_alloc escape).
+inline void read_bounded(std::istream& in, std::string& out, const std::string& source, std::size_t cap,
+                         const char* limit_name) {
+  std::streambuf* buf = in.rdbuf();
+  if (buf == nullptr) return;
+  try {
+    for (;;) {
+      if (out.size() >= cap) {
+        // One byte more tells "exactly cap bytes" from "larger".
+        if (std::char_traits<char>::eq_int_type(buf->sgetc(), std::char_traits<char>::eof())) return;
+        throw Error(source, 0,
+                    "input larger than " + std::to_string(cap) + " bytes (" + limit_name + "; raise it to read more)");
+      }
+      const std::size_t want = std::min(kReadPiece, cap - out.size());
+      const std::size_t old = out.size();
+      out.resize(old + want);
+      const std::streamsize n = buf->sgetn(&out[old], static_cast<std::streamsize>(want));
+      out.resize(old + static_cast<std::size_t>(n > 0 ? n : 0));
+      if (n <= 0) return;
+    }
+  } catch (const std::bad_alloc&) {
+    throw Error(source, 0,
+                "out of memory after reading " + std::to_string(out.size()) + " bytes (the input is too large)");
+  }
+}
+
+#if REID_IO_POSIX
+/// The operating system's text for an errno value.
+[[nodiscard]] inline std::string errno_text(int e) { return std::system_category().message(e); }
+
+/// Writes `bytes` to a new file in the directory of `path` and renames it over `path`, so that a
+/// failed or interrupted write never leaves a truncated file under the real name. The temporary
+/// "<name>.tmp-<pid>-<n>" is created exclusively (O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+/// mode 0644 before the umask): a file, directory or symbolic link already there under such a
+/// name is never written through, another name is tried instead. rename() replaces a symbolic
+/// link at `path` rather than following it. Every write and the close are checked; the reason
+/// (errno, captured before any clean-up) is in the message, and the temporary is removed on failure.
+/// Not fsync'ed: a crash of the machine (not of the program) may lose the new content; durability
+/// is for a later change. The new file gets mode 0644 & ~umask, not the old file's mode.
+inline void replace_file(const std::filesystem::path& path, std::string_view bytes) {
+  refuse_nul(path);
+  const std::string where = path.string();
+  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const std::string name = path.filename().string();
+  if (name.empty() || name == "." || name == "..") throw Error(where, 0, "not a file name");
+  static std::atomic<unsigned> counter{0};
+  std::string tmp;
+  int fd = -1;
+  int err = 0;
+  for (int attempt = 0; attempt < 64 && fd < 0; ++attempt) {
+    const auto salt = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+    tmp = (dir / (name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) + "-" +
+                  std::to_string(salt % 1000000u)))
+              .string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      err = errno;
+      if (err != EEXIST && err != EINTR) break;
+    }
+  }
+  if (fd < 0)
+    throw Error(where, 0, "cannot open a temporary file " + path_text(tmp) + " for writing: " + errno_text(err));
+  const auto fail = [&](const std::string& what, int e) {
+    ::unlink(tmp.c_str());
+    throw Error(where, 0, what + ": " + errno_text(e));
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const std::size_t n = std::min<std::size_t>(bytes.size() - done, std::size_t{1} << 30);
+    const ::ssize_t w = ::write(fd, bytes.data() + done, n);
+    if (w < 0) {
+      const int e = errno;
+      if (e == EINTR) continue;
+      ::close(fd);
+      fail("write to " + path_text(tmp) + " failed after " + std::to_string(done) + " of " +
+               std::to_string(bytes.size()) + " bytes",
+           e);
+    }
+    if (w == 0) {
+      ::close(fd);
+      fail("write to " + path_text(tmp) + " made no progress", EIO);
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  // Delayed write errors (NFS, quota) surface at close: a failed close is a failed save.
+  if (::close(fd) != 0) fail("closing " + path_text(tmp) + " failed", errno);
+  if (::rename(tmp.c_str(), where.c_str()) != 0) {
+    const int e = errno;
+    fail("cannot replace the file with " + path_text(tmp), e);
+  }
+}
+#else
+/// Portable fallback of the POSIX replace_file: a uniquely named temporary written with
+/// std::ofstream and renamed. Not exclusive: a link planted under the temporary name is followed.
+inline void replace_file(const std::filesystem::path& path, std::string_view bytes) {
+  refuse_nul(path);
+  static std::atomic<unsigned> counter{0};
+  std::filesystem::path tmp = path;
+  tmp += ".tmp-" + std::to_string(counter.fetch_add(1)) + "-" +
+         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path.string(), 0, "cannot open " + tmp.string() + " for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw Error(path.string(), 0, "write to " + tmp.string() + " failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw Error(path.string(), 0, "cannot replace the file with " + tmp.string() + ": " + why);
+  }
+}
+#endif
+
+}  // namespace reid::io::detail
