@@ -1,20 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
 #include <set>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "reid/io/camera_xml.hpp"
@@ -1103,6 +1111,483 @@ TEST(GalleryFile, UnwritableOrMissingPathsAreErrors) {
   EXPECT_REID_ERROR(reid::io::save_gallery(dir, FloatGallery{}, "sift"), dir.string(), 0, "cannot open");
   EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>(dir, "sift")), dir.string(), 0,
                     "cannot open: no such file");
+}
+
+// ---- bad input at the file boundary (issue 6) ---------------------------------------------------
+
+/// An endless stream: `prefix` once, then `pattern` forever (a pipe that never ends, /dev/zero).
+class EndlessBuf : public std::streambuf {
+ public:
+  EndlessBuf(std::string prefix, std::string pattern) : prefix_(std::move(prefix)), pattern_(std::move(pattern)) {
+    chunk_.reserve(1 << 16);
+    fill();
+  }
+  [[nodiscard]] std::uint64_t delivered() const noexcept { return delivered_; }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    fill();
+    return traits_type::to_int_type(*gptr());
+  }
+
+ private:
+  void fill() {
+    chunk_.clear();
+    if (!prefix_.empty()) {
+      chunk_.swap(prefix_);
+    } else {
+      while (chunk_.size() < (1u << 16) - pattern_.size()) chunk_ += pattern_;
+    }
+    delivered_ += chunk_.size();
+    setg(chunk_.data(), chunk_.data(), chunk_.data() + chunk_.size());
+  }
+  std::string prefix_, pattern_, chunk_;
+  std::uint64_t delivered_ = 0;
+};
+
+/// Seconds `f` takes.
+double seconds_of(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// True in a build with AddressSanitizer, ThreadSanitizer or MemorySanitizer, which reserve
+/// terabytes of address space: an RLIMIT_AS cannot be set under them.
+constexpr bool kSanitized =
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+    true;
+#else
+    false;
+#endif
+#else
+    false;
+#endif
+
+/// A scratch folder, removed with everything in it at the end of the test.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(reid::test::tmp_dir() / (std::string("reid_test_io_") +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name)) {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const noexcept { return path_; }
+  /// The names in the folder, sorted.
+  [[nodiscard]] std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void write_all(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+
+// -- item 1: the gallery loader checks size and magic first and reads in bounded pieces
+
+TEST(GalleryFileBounded, TenGigabyteSparseFileOfZerosIsRefusedAtOnceWithoutReadingIt) {
+  TempDir d("sparse");
+  const fs::path p = d.path() / "zeros.reidgal";
+  write_all(p, "");
+  fs::resize_file(p, std::uintmax_t{10} << 30);  // sparse: no disk used
+  double t = seconds_of([&] {
+    EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>(p, "sift")), p.string(), 0,
+                      "file of 10737418240 bytes is larger than kMaxGalleryBytes (4294967296)");
+  });
+  EXPECT_LT(t, 1.0);
+  t = seconds_of(
+      [&] { EXPECT_REID_ERROR(reid::io::inspect_gallery_file(p), p.string(), 0, "is larger than kMaxGalleryBytes"); });
+  EXPECT_LT(t, 1.0);
+}
+
+TEST(GalleryFileBounded, SparseFileWithTheMagicAndAHugeSizeIsRefusedBeforeReading) {
+  TempDir d("sparse_magic");
+  const fs::path p = d.path() / "big.reidgal";
+  write_all(p, small_gallery_bytes().substr(0, 64));
+  fs::resize_file(p, (std::uintmax_t{4} << 30) + 1);  // one byte over the limit
+  const double t = seconds_of([&] {
+    EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>(p, "sift")), p.string(), 0,
+                      "file of 4294967297 bytes is larger than kMaxGalleryBytes");
+  });
+  EXPECT_LT(t, 1.0);
+}
+
+TEST(GalleryFileBounded, SmallFileThatIsNotAGalleryIsRefusedOnItsMagic) {
+  TempDir d("magic");
+  const fs::path p = d.path() / "zeros.reidgal";
+  write_all(p, std::string(100000, '\0'));
+  EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>(p, "sift")), p.string(), 0,
+                    "not a reid gallery file (the magic is not REIDGAL1)");
+}
+
+TEST(GalleryFileBounded, DevZeroIsRefusedAtOnceAsNotAGallery) {
+  if (!fs::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  const double t = seconds_of([&] {
+    EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>("/dev/zero", "sift")), "/dev/zero", 0,
+                      "not a reid gallery file");
+    EXPECT_REID_ERROR(reid::io::inspect_gallery_file("/dev/zero"), "/dev/zero", 0, "not a reid gallery file");
+  });
+  EXPECT_LT(t, 1.0);
+}
+
+TEST(GalleryFileBounded, EndlessStreamOfZerosIsRefusedAfterEightBytes) {
+  EndlessBuf buf("", std::string(64, '\0'));
+  std::istream in(&buf);
+  EXPECT_REID_ERROR((reid::io::read_gallery<float, reid::KinectV1>(in, "sift", -1, "pipe")), "pipe", 0,
+                    "not a reid gallery file");
+  EXPECT_LE(buf.delivered(), std::uint64_t{1} << 16);  // one piece of the stream, not gigabytes
+}
+
+TEST(GalleryFileBounded, StreamsAndFilesStillLoadThroughTheBoundedReader) {
+  const FloatGallery g = random_gallery<FloatGallery>(8, 3, 2);
+  std::istringstream in(reid::io::serialize_gallery(g, "sift"));
+  expect_same_scores(g, reid::io::read_gallery<float, reid::KinectV1>(in, "sift", 8), 8, 3);
+  std::istringstream seven("REIDGAL");
+  EXPECT_REID_ERROR((reid::io::read_gallery<float, reid::KinectV1>(seven, "sift", -1, "s")), "s", 0,
+                    "truncated: the file ends inside the magic");
+  std::istringstream none("");
+  EXPECT_REID_ERROR((reid::io::read_gallery<float, reid::KinectV1>(none, "sift", -1, "s")), "s", 0, "empty file");
+}
+
+// Under a memory limit (RLIMIT_AS, in a child process so that the test runner keeps its own),
+// a file the limit cannot hold is a reid::Error, not an escaping std::bad_alloc.
+TEST(GalleryFileBoundedDeathTest, OutOfMemoryIsAReidErrorNotBadAlloc) {
+  if (kSanitized) GTEST_SKIP() << "RLIMIT_AS cannot be set under a sanitizer";
+  if (!fs::exists("/proc/self/statm")) GTEST_SKIP() << "no /proc/self/statm to size the limit";
+  TempDir d("oom");
+  const fs::path p = d.path() / "three_gib.reidgal";
+  write_all(p, small_gallery_bytes().substr(0, 64));
+  fs::resize_file(p, std::uintmax_t{3} << 30);  // under kMaxGalleryBytes, over the limit below
+  const auto child = [&] {
+    // The address space in use now plus 192 MiB: small, so that running into it is quick.
+    std::uintmax_t pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const auto cap = static_cast<rlim_t>(pages * static_cast<std::uintmax_t>(sysconf(_SC_PAGESIZE)) + (std::uintmax_t{192} << 20));
+    const rlimit lim{cap, cap};
+    if (pages == 0 || setrlimit(RLIMIT_AS, &lim) != 0) std::_Exit(3);
+    int code = 0;
+    const auto attempt = [&](const std::function<void()>& f, int bit) {
+      try {
+        f();
+        code |= bit;  // loaded?!
+      } catch (const reid::Error& e) {
+        if (std::string(e.what()).find("out of memory") == std::string::npos) code |= bit;
+      } catch (const std::bad_alloc&) {
+        code |= bit << 4;
+      } catch (...) {
+        code |= bit;
+      }
+    };
+    attempt([&] { (void)reid::io::load_gallery<float, reid::KinectV1>(p, "sift"); }, 1);
+    // An endless stream that starts like a gallery grows until the memory runs out.
+    EndlessBuf buf(small_gallery_bytes().substr(0, 64), std::string(4096, '\0'));
+    std::istream in(&buf);
+    attempt([&] { (void)reid::io::read_gallery<float, reid::KinectV1>(in, "sift", -1, "pipe"); }, 2);
+    std::_Exit(code);
+  };
+  EXPECT_EXIT(child(), ::testing::ExitedWithCode(0), "");
+}
+
+// -- item 2: the text readers bound rows, lines and bytes (TextLimits, XmlLimits)
+
+TEST(TextLimits, EndlessBlankLinesEndWithAnErrorNamingTheLimitAndTheSetting) {
+  EndlessBuf buf("", "\n");
+  std::istream in(&buf);
+  EXPECT_REID_ERROR(reid::io::read_utkinect_joints(in, "pipe"), "pipe", reid::io::kMaxTextLines + 1,
+                    "more than 4194304 lines (TextLimits::max_lines; pass a larger limit to read longer input)");
+  EndlessBuf blanks("header\n", "  \r\n");
+  std::istream in2(&blanks);
+  reid::io::TextLimits lim;
+  lim.max_lines = 1000;
+  EXPECT_REID_ERROR(reid::io::read_caviar_manifest(in2, "m.csv", lim), "m.csv", 1, "unexpected header");
+  EndlessBuf labels("", " \t\n");
+  std::istream in3(&labels);
+  EXPECT_REID_ERROR(reid::io::read_utkinect_labels(in3, "l.txt", lim), "l.txt", 1001,
+                    "more than 1000 lines (TextLimits::max_lines");
+}
+
+TEST(TextLimits, EndlessLongBlankLinesEndAtTheByteLimit) {
+  EndlessBuf buf("", std::string(60000, ' ') + "\n");
+  std::istream in(&buf);
+  reid::io::TextLimits lim;
+  lim.max_bytes = 10'000'000;
+  try {
+    (void)reid::io::read_utkinect_joints(in, "pipe", lim);
+    ADD_FAILURE() << "returned";
+  } catch (const reid::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 10000000 bytes (TextLimits::max_bytes"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(buf.delivered(), 10'200'000u);
+}
+
+TEST(TextLimits, EndlessValidRowsEndWithAnErrorNamingTheRowLimit) {
+  reid::io::TextLimits lim;
+  lim.max_rows = 100;
+  {
+    EndlessBuf buf("", utk_row());
+    std::istream in(&buf);
+    EXPECT_REID_ERROR(reid::io::read_utkinect_joints(in, "j.txt", lim), "j.txt", 101,
+                      "more than 100 skeleton rows (TextLimits::max_rows; pass a larger limit to read more)");
+  }
+  {
+    EndlessBuf buf(kUcalHeader, ucal_row());
+    std::istream in(&buf);
+    EXPECT_REID_ERROR(reid::io::read_ucalgary_positions(in, "u.csv", lim), "u.csv", 102,
+                      "more than 100 frame rows (TextLimits::max_rows");
+  }
+  {
+    EndlessBuf buf("file,person_id,image_index,view_assumed,n_views_of_person,width,height\n",
+                   "images/0001_001.jpg,1,1,1,2,40,100\n");
+    std::istream in(&buf);
+    EXPECT_REID_ERROR(reid::io::read_caviar_manifest(in, "c.csv", lim), "c.csv", 102,
+                      "more than 100 manifest rows (TextLimits::max_rows");
+  }
+  {
+    EndlessBuf buf("file,person_id,cam,original_folder,viewpoint_angle_deg,width,height\n",
+                   "images/000_45_1.bmp,0,1,cam_a,45,48,128\n");
+    std::istream in(&buf);
+    EXPECT_REID_ERROR(reid::io::read_viper_manifest(in, "v.csv", lim), "v.csv", 102,
+                      "more than 100 manifest rows (TextLimits::max_rows");
+  }
+}
+
+TEST(TextLimits, EndlessLabelLinesStopAtTheDefaultRowLimit) {
+  EndlessBuf buf("s01_e01\n", "walk: 1 2\n");
+  std::istream in(&buf);
+  EXPECT_REID_ERROR(reid::io::read_utkinect_labels(in, "l.txt"), "l.txt", reid::io::kMaxTextRows + 1,
+                    "more than 262144 label blocks and actions (TextLimits::max_rows");
+}
+
+TEST(TextLimits, InputExactlyAtTheLimitsStillLoads) {
+  reid::io::TextLimits lim;
+  lim.max_rows = 3;
+  lim.max_lines = 4;
+  const std::string text = utk_row() + "\n" + utk_row() + utk_row();
+  EXPECT_EQ(reid::io::parse_utkinect_joints(text, "j.txt", lim).size(), 3u);
+  lim.max_bytes = text.size();
+  EXPECT_EQ(reid::io::parse_utkinect_joints(text, "j.txt", lim).size(), 3u);
+  lim.max_bytes = text.size() - 1;
+  EXPECT_REID_ERROR(reid::io::parse_utkinect_joints(text, "j.txt", lim), "j.txt", 4, "TextLimits::max_bytes");
+  lim = {};
+  lim.max_line_bytes = 10;
+  EXPECT_REID_ERROR(reid::io::parse_utkinect_joints(text, "j.txt", lim), "j.txt", 1,
+                    "line longer than 10 bytes (not a text file of this kind? TextLimits::max_line_bytes");
+}
+
+TEST(XmlLimits, LimitsAreSettingsAndTheErrorNamesThem) {
+  reid::io::XmlLimits lim;
+  lim.max_nodes = 3;
+  EXPECT_REID_ERROR(reid::io::parse_xml("<a><b/><c/><d/></a>", "x.xml", lim), "x.xml", 1,
+                    "more than 3 elements (XmlLimits::max_nodes; pass a larger limit");
+  EXPECT_NO_THROW((void)reid::io::parse_xml("<a><b/><c/></a>", "x.xml", lim));
+  lim = {};
+  lim.max_depth = 2;
+  EXPECT_REID_ERROR(reid::io::parse_xml("<a><b><c/></b></a>", "x.xml", lim), "x.xml", 1,
+                    "nested deeper than 2 (XmlLimits::max_depth");
+  lim = {};
+  lim.max_bytes = 10;
+  EXPECT_REID_ERROR(reid::io::parse_camera_xml("<opencv_storage/>", "x.xml", lim), "x.xml", 1,
+                    "file larger than 10 bytes (XmlLimits::max_bytes");
+}
+
+TEST(XmlLimits, EndlessCameraStreamIsRefusedAtTheByteLimit) {
+  EndlessBuf buf("<opencv_storage>", " ");
+  std::istream in(&buf);
+  EXPECT_REID_ERROR(reid::io::read_camera_xml(in, "cam"), "cam", 0,
+                    "input larger than 16777216 bytes (XmlLimits::max_bytes; raise it to read more)");
+  EXPECT_LT(buf.delivered(), (std::uint64_t{16} << 20) + (1u << 17));
+}
+
+// -- item 3: a path with an embedded NUL is refused by every function of io/ that opens a file
+
+TEST(IoPaths, EmbeddedNulIsRefusedByEveryFunctionThatOpensAFile) {
+  TempDir d("nul");
+  const auto with_nul = [&](const std::string& name) { return (d.path() / (name + std::string(1, '\0') + ".evil")); };
+  const std::string gallery = reid::io::serialize_gallery(random_gallery<FloatGallery>(8, 2, 1), "sift");
+  // Valid files under the shorter names: opening those instead would succeed silently.
+  write_all(d.path() / "good.reidgal", gallery);
+  write_all(d.path() / "j.txt", utk_row());
+  write_all(d.path() / "l.txt", "s01_e01\nwalk: 1 2\n");
+  write_all(d.path() / "u.csv", kUcalHeader + ucal_row());
+  write_all(
+      d.path() / "c.csv",
+      "file,person_id,image_index,view_assumed,n_views_of_person,width,height\nimages/0001_001.jpg,1,1,1,2,40,100\n");
+  write_all(
+      d.path() / "v.csv",
+      "file,person_id,cam,original_folder,viewpoint_angle_deg,width,height\nimages/000_45_1.bmp,0,1,cam_a,45,48,128\n");
+  write_all(
+      d.path() / "cam.xml",
+      "<opencv_storage><intrinsic type_id=\"opencv-matrix\"><rows>3</rows><cols>3</cols><dt>d</dt><data>525 0 320 "
+      "0 525 240 0 0 1</data></intrinsic><R type_id=\"opencv-matrix\"><rows>3</rows><cols>3</cols><dt>d</dt>"
+      "<data>1 0 0 0 1 0 0 0 1</data></R><t type_id=\"opencv-matrix\"><rows>3</rows><cols>1</cols><dt>d</dt>"
+      "<data>0 0 0</data></t></opencv_storage>");
+  ASSERT_NO_THROW((void)reid::io::read_camera_xml(d.path() / "cam.xml"));
+  const std::string what = "the path holds a NUL byte at offset";
+  const auto check = [&](const std::string& name, const std::function<void()>& f) {
+    SCOPED_TRACE(name);
+    const fs::path p = with_nul(name);
+    expect_error(f, reid::io::detail::path_text(p), 0, what);
+  };
+  check("good.reidgal", [&] { (void)reid::io::load_gallery<float, reid::KinectV1>(with_nul("good.reidgal"), "sift"); });
+  check("good.reidgal", [&] { (void)reid::io::inspect_gallery_file(with_nul("good.reidgal")); });
+  check("good.reidgal", [&] { reid::io::save_gallery(with_nul("good.reidgal"), FloatGallery{}, "sift"); });
+  check("j.txt", [&] { (void)reid::io::read_utkinect_joints(with_nul("j.txt")); });
+  check("l.txt", [&] { (void)reid::io::read_utkinect_labels(with_nul("l.txt")); });
+  check("u.csv", [&] { (void)reid::io::read_ucalgary_positions(with_nul("u.csv")); });
+  check("c.csv", [&] { (void)reid::io::read_caviar_manifest(with_nul("c.csv")); });
+  check("v.csv", [&] { (void)reid::io::read_viper_manifest(with_nul("v.csv")); });
+  check("cam.xml", [&] { (void)reid::io::read_camera_xml(with_nul("cam.xml")); });
+  check("x", [&] { (void)reid::io::open_input(with_nul("x")); });
+  EXPECT_EQ(read_all(d.path() / "good.reidgal"), gallery);  // the save did not write the shorter path
+  EXPECT_EQ(reid::io::detail::path_text(with_nul("a")).substr(d.path().string().size()), "/a\\x00.evil");
+}
+
+// -- item 4: save_gallery writes an exclusive temporary, follows no link, reports the real cause
+
+TEST(GallerySave, FailedRenameReportsTheOperatingSystemsReason) {
+  TempDir d("rename");
+  const fs::path p = d.path() / "g.reidgal";
+  fs::create_directories(p / "occupied");  // a non-empty directory where the file should go
+  try {
+    reid::io::save_gallery(p, random_gallery<FloatGallery>(8, 2, 1), "sift");
+    ADD_FAILURE() << "saved over a directory";
+  } catch (const reid::Error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.file(), p.string());
+    EXPECT_NE(msg.find("cannot replace the file"), std::string::npos) << msg;
+    const std::string reason = ": " + std::system_category().message(EISDIR);  // not ": Success"
+    ASSERT_GT(msg.size(), reason.size());
+    EXPECT_EQ(msg.substr(msg.size() - reason.size()), reason) << msg;
+  }
+  EXPECT_EQ(d.names(), std::vector<std::string>{"g.reidgal"});  // the temporary was removed
+}
+
+TEST(GallerySave, PlantedTmpSymlinkIsNotWrittenThrough) {
+  TempDir d("symlink");
+  const fs::path p = d.path() / "g.reidgal";
+  write_all(d.path() / "victim", "precious");
+  fs::create_symlink(d.path() / "victim", p.string() + ".tmp");
+  const FloatGallery g = random_gallery<FloatGallery>(8, 2, 1);
+  reid::io::save_gallery(p, g, "sift");
+  EXPECT_EQ(read_all(d.path() / "victim"), "precious");
+  EXPECT_TRUE(fs::is_symlink(p.string() + ".tmp"));
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(p)));
+  expect_same_scores(g, reid::io::load_gallery<float, reid::KinectV1>(p, "sift"), 8, 1);
+  EXPECT_EQ(d.names(), (std::vector<std::string>{"g.reidgal", "g.reidgal.tmp", "victim"}));
+}
+
+TEST(GallerySave, StaleTmpDirectoryDoesNotBlockSaving) {
+  TempDir d("stale");
+  const fs::path p = d.path() / "g.reidgal";
+  fs::create_directories(p.string() + ".tmp");
+  const FloatGallery g = random_gallery<FloatGallery>(8, 2, 1);
+  reid::io::save_gallery(p, g, "sift");
+  reid::io::save_gallery(p, g, "sift");  // and again, over the first
+  expect_same_scores(g, reid::io::load_gallery<float, reid::KinectV1>(p, "sift"), 8, 2);
+  EXPECT_EQ(d.names(), (std::vector<std::string>{"g.reidgal", "g.reidgal.tmp"}));
+}
+
+TEST(GallerySave, SymlinkAtThePathIsReplacedNotFollowed) {
+  TempDir d("link_at_path");
+  const fs::path p = d.path() / "g.reidgal";
+  write_all(d.path() / "victim", "precious");
+  fs::create_symlink(d.path() / "victim", p);
+  reid::io::save_gallery(p, FloatGallery{}, "sift");
+  EXPECT_EQ(read_all(d.path() / "victim"), "precious");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(p)));
+}
+
+// A write that fails (here: over RLIMIT_FSIZE, in a child process) names the reason and leaves
+// neither the temporary nor a truncated file behind.
+TEST(GallerySaveDeathTest, WriteErrorNamesTheReasonAndRemovesTheTemporary) {
+  TempDir d("write_error");
+  const fs::path p = d.path() / "g.reidgal";
+  write_all(p, "old content");
+  const FloatGallery g = random_gallery<FloatGallery>(16, 4, 2);
+  const auto child = [&] {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{64, 64};
+    if (setrlimit(RLIMIT_FSIZE, &lim) != 0) std::_Exit(3);
+    try {
+      reid::io::save_gallery(p, g, "sift");
+    } catch (const reid::Error& e) {
+      const std::string msg = e.what();
+      const bool named = msg.find("write to ") != std::string::npos &&
+                         msg.find(std::system_category().message(EFBIG)) != std::string::npos;
+      std::_Exit(named ? 0 : 1);
+    } catch (...) {
+      std::_Exit(2);
+    }
+    std::_Exit(4);
+  };
+  EXPECT_EXIT(child(), ::testing::ExitedWithCode(0), "");
+  EXPECT_EQ(read_all(p), "old content");
+  EXPECT_EQ(d.names(), std::vector<std::string>{"g.reidgal"});
+}
+
+TEST(GallerySave, MissingFolderNamesTheTemporaryAndTheReason) {
+  const fs::path p = reid::test::tmp_dir() / "reid_no_such_dir" / "g.bin";
+  EXPECT_REID_ERROR(reid::io::save_gallery(p, FloatGallery{}, "sift"), p.string(), 0,
+                    std::system_category().message(ENOENT));
+}
+
+// -- item 5: min_common_joints is range-checked; a refused enrolment is an error, not a drop
+
+TEST(GalleryFile, MinCommonJointsOutsideOneToTheJointCountIsRefused) {
+  constexpr std::size_t kMinOffset = kIdsOffset - 4;
+  for (const std::int32_t bad : {0, -1, 21, std::numeric_limits<std::int32_t>::min()}) {
+    std::string b = small_gallery_bytes();
+    const auto u = static_cast<std::uint32_t>(bad);
+    for (int i = 0; i < 4; ++i)
+      b[kMinOffset + static_cast<std::size_t>(i)] = static_cast<char>(static_cast<std::uint8_t>(u >> (8 * i)));
+    EXPECT_REID_ERROR((reid::io::parse_gallery<float, reid::KinectV1>(resealed(b), "sift", -1, "g.bin")), "g.bin", 0,
+                      "min_common_joints " + std::to_string(bad) + " outside 1..20 (the joint count)");
+  }
+  for (const int good : {1, 20}) {
+    FloatGallery::Setting s;
+    s.min_common_joints = good;
+    const FloatGallery g(s);
+    EXPECT_EQ((reid::io::parse_gallery<float, reid::KinectV1>(reid::io::serialize_gallery(g, "sift"), "sift"))
+                  .setting()
+                  .min_common_joints,
+              good);
+  }
+  FloatGallery::Setting s;
+  s.min_common_joints = 0;
+  EXPECT_REID_ERROR(reid::io::serialize_gallery(FloatGallery(s), "sift", "g.bin"), "g.bin", 0,
+                    "Setting::min_common_joints 0 outside 1..20 (the joint count); refusing to save");
+}
+
+TEST(GalleryFile, RefusedEnrolmentIsAnErrorNamingTheFileTheSignatureAndTheReason) {
+  FloatGallery g;
+  std::mt19937 rng(2);
+  ASSERT_EQ(g.enrol(1, random_signature<float, reid::KinectV1>(rng, 4, 1u)), reid::Status::kOk);
+  EXPECT_REID_ERROR(
+      reid::io::detail::enrol_loaded(g, 7, random_signature<float, reid::KinectV1>(rng, 8, 3u), 3, "g.bin"), "g.bin", 0,
+      "signature 3 (identity 7) was refused by the gallery: descriptor or signature lengths differ");
+  EXPECT_EQ(g.size(), 1u);
 }
 
 // ---- regressions: inputs the fuzzers (fuzz/) found ------------------------------------------------
