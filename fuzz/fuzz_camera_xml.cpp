@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
+#include <string>
 #include <string_view>
 
+#include "fuzz_limits.hpp"
 #include "reid/io/camera_xml.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -18,6 +21,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
   } catch (const reid::Error& e) {
     if (e.line() == 0 || e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+  }
+  // Second pass through the bounded stream reader under tight limits: a success must be a
+  // success of the in-memory parser under the defaults too, with the same camera.
+  try {
+    std::istringstream in{std::string(text)};
+    const auto c = reid::io::read_camera_xml(in, "<memory>", reid_fuzz::tight_xml_limits());
+    const auto d = reid::io::parse_camera_xml(text);
+    if (c.camera.fx != d.camera.fx || c.camera.cy != d.camera.cy || c.R != d.R || c.t != d.t) __builtin_trap();
+  } catch (const reid::Error& e) {
+    if (e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fuzz_limits.hpp"
 #include "reid/io/crops.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -22,6 +23,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     for (const auto& e : reid::io::parse_viper_manifest(text))
       if (e.file.empty() || e.crop.camera < 1 || e.crop.camera > 2) __builtin_trap();
+  } catch (const reid::Error& e) {
+    check(e);
+  }
+  // Second pass under tight limits: a success must be a success under the defaults too.
+  const auto tight = reid_fuzz::tight_text_limits();
+  try {
+    const auto rows = reid::io::parse_caviar_manifest(text, "<memory>", tight);
+    if (rows.size() > 3 || reid::io::parse_caviar_manifest(text).size() != rows.size()) __builtin_trap();
+  } catch (const reid::Error& e) {
+    check(e);
+  }
+  try {
+    const auto rows = reid::io::parse_viper_manifest(text, "<memory>", tight);
+    if (rows.size() > 3 || reid::io::parse_viper_manifest(text).size() != rows.size()) __builtin_trap();
   } catch (const reid::Error& e) {
     check(e);
   }

@@ -6,6 +6,7 @@
 // may escape; anything else is a bug.
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -15,11 +16,21 @@ namespace {
 
 template <class T, class JS>
 void try_load(const std::string& bytes, std::string_view descriptor) {
+  bool loaded = false;
   try {
     const auto g = reid::io::parse_gallery<T, JS>(bytes, descriptor);
     if (reid::io::serialize_gallery(g, descriptor) != bytes) __builtin_trap();
+    loaded = true;
   } catch (const reid::Error& e) {
     if (e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+  }
+  // The bounded stream reader (magic first, then pieces) must agree with the in-memory parser.
+  try {
+    std::istringstream in(bytes);
+    const auto g = reid::io::read_gallery<T, JS>(in, descriptor);
+    if (!loaded || reid::io::serialize_gallery(g, descriptor) != bytes) __builtin_trap();
+  } catch (const reid::Error& e) {
+    if (loaded || e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
   }
 }
 

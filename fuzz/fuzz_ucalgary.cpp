@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fuzz_limits.hpp"
 #include "reid/io/ucalgary.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -22,6 +23,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const reid::Error& e) {
     if (e.line() == 0 || e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+  }
+  // Second pass under tight limits: a success must be a success under the defaults too.
+  try {
+    const auto frames = reid::io::parse_ucalgary_positions(text, "<memory>", reid_fuzz::tight_text_limits());
+    if (frames.size() > 3 || reid::io::parse_ucalgary_positions(text).size() != frames.size()) __builtin_trap();
+  } catch (const reid::Error& e) {
+    reid_fuzz::check_text_error(e);
   }
   return 0;
 }

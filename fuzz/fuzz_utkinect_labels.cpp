@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fuzz_limits.hpp"
 #include "reid/io/utkinect.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -22,6 +23,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const reid::Error& e) {
     if (e.line() == 0 || e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+  }
+  // Second pass under tight limits: a success must be a success under the defaults too.
+  try {
+    const auto labels = reid::io::parse_utkinect_labels(text, "<memory>", reid_fuzz::tight_text_limits());
+    std::size_t rows = 0;
+    for (const auto& b : labels) rows += 1 + b.actions.size();
+    if (rows > 3 || reid::io::parse_utkinect_labels(text).size() != labels.size()) __builtin_trap();
+  } catch (const reid::Error& e) {
+    reid_fuzz::check_text_error(e);
   }
   return 0;
 }

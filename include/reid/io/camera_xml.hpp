@@ -27,7 +27,8 @@
 
 namespace reid::io {
 
-/// A camera file: the pinhole camera of `intrinsic` and the frame's `R`, `t`.
+/// A camera file: the pinhole camera of `intrinsic` and the frame's `R`, `t`. A plain value: const access is safe
+/// from several threads; mutation needs exclusive access.
 struct CameraXml {
   /// fx, fy, cx, cy from `intrinsic`; width x height are not in the file and keep the
   /// PinholeCamera defaults (640 x 480, right for these Kinect v1 frames); T_rgb_depth stays the

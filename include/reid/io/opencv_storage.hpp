@@ -20,6 +20,8 @@
 namespace reid::io {
 
 /// An OpenCV FileStorage matrix (<name type_id="opencv-matrix"> rows, cols, dt, data), row-major.
+/// A plain value: const access is safe
+/// from several threads; mutation needs exclusive access.
 struct OpenCvMatrix {
   std::string name;
   int rows = 0, cols = 0;
@@ -31,7 +33,8 @@ struct OpenCvMatrix {
   }
 };
 
-/// The matrices directly under <opencv_storage>, in file order.
+/// The matrices directly under <opencv_storage>, in file order. A plain value: const access is safe
+/// from several threads; mutation needs exclusive access.
 struct OpenCvStorage {
   std::size_t line = 0;  ///< line of <opencv_storage>
   std::vector<OpenCvMatrix> matrices;

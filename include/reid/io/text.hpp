@@ -45,6 +45,7 @@ inline constexpr std::size_t kMaxTextRows = std::size_t{1} << 18;
 /// The limits every text reader of reid::io enforces, so that no input (an endless stream of
 /// valid rows or of blank lines, a binary file, /dev/zero) grows memory or time without bound.
 /// Exceeding one is a reid::Error naming the source, the line, the limit and this setting.
+/// A plain value.
 struct TextLimits {
   std::size_t max_line_bytes = kMaxLineLength;  ///< longest line, in bytes without its line end
   std::size_t max_lines = kMaxTextLines;        ///< most lines read, blank ones included (bounds the time)

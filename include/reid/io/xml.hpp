@@ -26,14 +26,15 @@ inline constexpr int kMaxXmlDepth = 64;                             ///< default
 inline constexpr std::size_t kMaxXmlNodes = std::size_t{1} << 16;   ///< default XmlLimits::max_nodes
 
 /// The limits of the XML reader: input beyond them is a reid::Error naming the limit, never an
-/// allocation or a recursion without bound.
+/// allocation or a recursion without bound. A plain value.
 struct XmlLimits {
   std::size_t max_bytes = kMaxXmlBytes;  ///< most bytes of a document (also read from a stream)
   int max_depth = kMaxXmlDepth;          ///< deepest nesting of elements (the root is depth 1)
   std::size_t max_nodes = kMaxXmlNodes;  ///< most elements in a document
 };
 
-/// One element of a parsed XML document.
+/// One element of a parsed XML document. A plain value: const access is safe
+/// from several threads; mutation needs exclusive access.
 struct XmlNode {
   std::string name;
   std::vector<std::pair<std::string, std::string>> attributes;
@@ -58,7 +59,8 @@ struct XmlNode {
 
 namespace detail {
 
-/// The recursive-descent parser behind parse_xml; one document per object.
+/// The recursive-descent parser behind parse_xml; one document per object, not thread-safe
+/// (parse_xml makes one per call, so parse_xml itself may be called concurrently).
 class XmlParser {
  public:
   XmlParser(std::string_view s, const std::string& source, const XmlLimits& limits = {})
