@@ -1233,6 +1233,27 @@ TEST(GalleryFileBounded, SparseFileWithTheMagicAndAHugeSizeIsRefusedBeforeReadin
   EXPECT_LT(t, 1.0);
 }
 
+TEST(GalleryFileBounded, FileOfASizeItsHeaderDoesNotAllowIsRefusedBeforeTheBodyIsRead) {
+  TempDir d("header_size");
+  const fs::path p = d.path() / "g.reidgal";
+  const std::string good = small_gallery_bytes();
+  // 6 signatures of 8 floats over 20 joints: 69 header bytes, 44..652 per signature, 8 trailer.
+  const std::string allows = "its header (6 signatures of 8 elements, 20 joints) allows 341..3989 bytes";
+  write_all(p, good + std::string(std::size_t{1} << 20, 'x'));
+  EXPECT_REID_ERROR((reid::io::load_gallery<float, reid::KinectV1>(p, "sift")), p.string(), 0,
+                    "file of " + std::to_string(good.size() + (1u << 20)) + " bytes, but " + allows);
+  write_all(p, good.substr(0, 300));
+  EXPECT_REID_ERROR(reid::io::inspect_gallery_file(p), p.string(), 0, "file of 300 bytes, but " + allows);
+  // A stream is read no further than the largest size its header allows.
+  EndlessBuf buf(good, std::string(4096, 'x'));
+  std::istream in(&buf);
+  EXPECT_REID_ERROR((reid::io::read_gallery<float, reid::KinectV1>(in, "sift", -1, "pipe")), "pipe", 0,
+                    "input longer than 3989 bytes, but " + allows);
+  EXPECT_LE(buf.delivered(), std::uint64_t{1} << 17);
+  write_all(p, good);
+  EXPECT_EQ((reid::io::load_gallery<float, reid::KinectV1>(p, "sift").size()), 6u);
+}
+
 TEST(GalleryFileBounded, SmallFileThatIsNotAGalleryIsRefusedOnItsMagic) {
   TempDir d("magic");
   const fs::path p = d.path() / "zeros.reidgal";
@@ -1277,13 +1298,18 @@ TEST(GalleryFileBoundedDeathTest, OutOfMemoryIsAReidErrorNotBadAlloc) {
   if (!fs::exists("/proc/self/statm")) GTEST_SKIP() << "no /proc/self/statm to size the limit";
   TempDir d("oom");
   const fs::path p = d.path() / "three_gib.reidgal";
-  write_all(p, small_gallery_bytes().substr(0, 64));
-  fs::resize_file(p, std::uintmax_t{3} << 30);  // under kMaxGalleryBytes, over the limit below
+  // A header claiming 2^26 signatures of 8 floats: 3 GiB is a size it allows, and under
+  // kMaxGalleryBytes, but over the memory limit below.
+  std::string header = small_gallery_bytes().substr(0, kBodyOffset);
+  put_u64(header, kSigsOffset, std::uint64_t{1} << 26);
+  write_all(p, header);
+  fs::resize_file(p, std::uintmax_t{3} << 30);
   const auto child = [&] {
     // The address space in use now plus 192 MiB: small, so that running into it is quick.
     std::uintmax_t pages = 0;
     std::ifstream("/proc/self/statm") >> pages;
-    const auto cap = static_cast<rlim_t>(pages * static_cast<std::uintmax_t>(sysconf(_SC_PAGESIZE)) + (std::uintmax_t{192} << 20));
+    const auto cap =
+        static_cast<rlim_t>(pages * static_cast<std::uintmax_t>(sysconf(_SC_PAGESIZE)) + (std::uintmax_t{192} << 20));
     const rlimit lim{cap, cap};
     if (pages == 0 || setrlimit(RLIMIT_AS, &lim) != 0) std::_Exit(3);
     int code = 0;
@@ -1301,7 +1327,7 @@ TEST(GalleryFileBoundedDeathTest, OutOfMemoryIsAReidErrorNotBadAlloc) {
     };
     attempt([&] { (void)reid::io::load_gallery<float, reid::KinectV1>(p, "sift"); }, 1);
     // An endless stream that starts like a gallery grows until the memory runs out.
-    EndlessBuf buf(small_gallery_bytes().substr(0, 64), std::string(4096, '\0'));
+    EndlessBuf buf(header, std::string(4096, '\0'));
     std::istream in(&buf);
     attempt([&] { (void)reid::io::read_gallery<float, reid::KinectV1>(in, "sift", -1, "pipe"); }, 2);
     std::_Exit(code);

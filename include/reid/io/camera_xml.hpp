@@ -89,7 +89,7 @@ struct CameraXml {
 [[nodiscard]] inline CameraXml read_camera_xml(std::istream& in, const std::string& source = std::string(kMemorySource),
                                                const XmlLimits& limits = {}) {
   std::string text;
-  detail::read_bounded(in, text, source, limits.max_bytes, "XmlLimits::max_bytes");
+  detail::read_bounded_or_throw(in, text, source, limits.max_bytes, "XmlLimits::max_bytes");
   return parse_camera_xml(text, source, limits);
 }
 

@@ -128,11 +128,70 @@ inline void check_gallery_magic(std::string_view bytes, const std::string& sourc
                     std::string(kGalleryMagic));
 }
 
+/// Reads the header fields after the magic and the version (descriptor name .. signature count)
+/// into `info` and checks each on its own; `h` must stand after the version.
+inline void read_gallery_header(ByteReader& h, GalleryFileInfo& info) {
+  info.descriptor = h.str("descriptor name", false);
+  info.distance = h.str("distance name", true);
+  const std::uint8_t e = h.u8("element type");
+  if (e != static_cast<std::uint8_t>(GalleryElement::kF32) && e != static_cast<std::uint8_t>(GalleryElement::kU8))
+    h.fail("unknown element type code " + std::to_string(e) + " (1 = f32, 2 = u8)");
+  info.element = static_cast<GalleryElement>(e);
+  const std::uint32_t dims = h.u32("dims");
+  if (dims > kMaxGalleryDims)
+    h.fail("absurd dims " + std::to_string(dims) + " (at most " + std::to_string(kMaxGalleryDims) + ")");
+  info.dims = static_cast<int>(dims);
+  info.joint_set = h.str("joint-set name", false);
+  const std::uint32_t joints = h.u32("joint count");
+  if (joints < 1 || joints > 32) h.fail("joint count " + std::to_string(joints) + " outside 1..32");
+  info.joints = static_cast<int>(joints);
+  info.min_common_joints = h.i32("min_common_joints");
+  if (info.min_common_joints < 1 || info.min_common_joints > info.joints)
+    h.fail("min_common_joints " + std::to_string(info.min_common_joints) + " outside 1.." +
+           std::to_string(info.joints) + " (the joint count)");
+  info.identities = h.u64("identity count");
+  info.signatures = h.u64("signature count");
+  info.body_offset = h.pos();
+}
+
+/// The header's counts checked against each other (not against the bytes that follow).
+inline void check_gallery_counts(const ByteReader& h, const GalleryFileInfo& info) {
+  if (info.identities > info.signatures)
+    h.fail("identity count " + std::to_string(info.identities) + " exceeds the signature count " +
+           std::to_string(info.signatures));
+  if (info.signatures > 0 && info.dims == 0) h.fail("dims 0 in a non-empty gallery");
+  // An empty Gallery has no row length, and save_gallery writes 0: anything else is not a file
+  // we wrote (found by fuzz_gallery_file: such a file loaded, but did not save back identically).
+  if (info.signatures == 0 && info.dims != 0)
+    h.fail("dims " + std::to_string(info.dims) + " in an empty gallery (expected 0)");
+  if (info.signatures > 0 && info.identities == 0) h.fail("signatures without identities");
+}
+
+/// Most bytes a header can take: magic, version, three names of 255 bytes, the fixed fields.
+inline constexpr std::size_t kMaxGalleryHeaderBytes = 8 + 4 + 3 * (2 + 255) + 1 + 4 + 4 + 4 + 8 + 8;
+
+/// Smallest and largest file a header allows: every signature has its id, its mask and one to
+/// JS::kCount rows (saturated at the largest std::uint64_t).
+struct GallerySizeBounds {
+  std::uint64_t min = 0, max = 0;
+};
+[[nodiscard]] inline GallerySizeBounds gallery_size_bounds(const GalleryFileInfo& info) noexcept {
+  const std::uint64_t row = static_cast<std::uint64_t>(info.dims) * (info.element == GalleryElement::kF32 ? 4u : 1u);
+  const std::uint64_t fixed = static_cast<std::uint64_t>(info.body_offset) + 8;
+  const auto total = [&](std::uint64_t per) {
+    return info.signatures > (std::numeric_limits<std::uint64_t>::max() - fixed) / per
+               ? std::numeric_limits<std::uint64_t>::max()
+               : fixed + info.signatures * per;
+  };
+  return {total(12 + row), total(12 + static_cast<std::uint64_t>(info.joints) * row)};
+}
+
 /// The bytes of a gallery stream, read without trusting it: when `known_size` (a regular file's
 /// size) is given it is checked against kMaxGalleryBytes before anything is read; the magic is
-/// checked on the first 8 bytes before the rest is read; the rest comes in pieces of at most
-/// kReadPiece bytes, never more than kMaxGalleryBytes in all; running out of memory is a
-/// reid::Error(source, 0, "out of memory ...").
+/// checked on the first 8 bytes, then the header (at most kMaxGalleryHeaderBytes) is read and
+/// checked, and the size it allows (gallery_size_bounds) is compared with `known_size`; only then
+/// is the rest read, in pieces of at most kReadPiece bytes, never more than the header allows nor
+/// kMaxGalleryBytes. Running out of memory is a reid::Error(source, 0, "out of memory ...").
 [[nodiscard]] inline std::string read_gallery_bytes(std::istream& in, const std::string& source,
                                                     std::optional<std::uintmax_t> known_size = std::nullopt) {
   if (known_size && *known_size > kMaxGalleryBytes)
@@ -140,27 +199,49 @@ inline void check_gallery_magic(std::string_view bytes, const std::string& sourc
                 "file of " + std::to_string(*known_size) + " bytes is larger than kMaxGalleryBytes (" +
                     std::to_string(kMaxGalleryBytes) + "): not a gallery this reader loads");
   std::string bytes;
-  std::streambuf* buf = in.rdbuf();
-  if (buf != nullptr) {
-    char magic[8];
-    std::size_t got = 0;
+  char magic[8];
+  std::size_t got = 0;
+  if (std::streambuf* buf = in.rdbuf()) {
     while (got < sizeof magic) {
       const std::streamsize n = buf->sgetn(magic + got, static_cast<std::streamsize>(sizeof magic - got));
       if (n <= 0) break;
       got += static_cast<std::size_t>(n);
     }
-    check_gallery_magic(std::string_view(magic, got), source);
+  }
+  check_gallery_magic(std::string_view(magic, got), source);
+  bytes.append(magic, got);
+  // The header next, and from it the sizes a file with this header can have: a file of another
+  // size is refused before its body is read; a stream is read no further than the largest.
+  (void)read_bounded(in, bytes, source, kMaxGalleryHeaderBytes);
+  ByteReader h(bytes, source);
+  h.skip(8, "magic");
+  GalleryFileInfo info;
+  info.version = h.u32("format version");
+  if (info.version != kGalleryVersion)
+    h.fail("unsupported format version " + std::to_string(info.version) + ", expected " +
+           std::to_string(kGalleryVersion));
+  read_gallery_header(h, info);
+  check_gallery_counts(h, info);
+  const GallerySizeBounds allowed = gallery_size_bounds(info);
+  const auto header_says = [&] {
+    return "its header (" + std::to_string(info.signatures) + " signatures of " + std::to_string(info.dims) +
+           " elements, " + std::to_string(info.joints) + " joints) allows " + std::to_string(allowed.min) + ".." +
+           std::to_string(allowed.max) + " bytes: truncated, or not what save_gallery wrote";
+  };
+  if (known_size && (*known_size < allowed.min || *known_size > allowed.max))
+    throw Error(source, 0, "file of " + std::to_string(*known_size) + " bytes, but " + header_says());
+  if (known_size) {
     try {
-      if (known_size) bytes.reserve(static_cast<std::size_t>(*known_size));
-    } catch (const std::bad_alloc&) {
-      throw Error(source, 0, "out of memory: cannot hold the " + std::to_string(*known_size) + " bytes of the file");
-    } catch (const std::length_error&) {
+      bytes.reserve(static_cast<std::size_t>(*known_size));
+    } catch (const std::exception&) {  // std::bad_alloc, std::length_error
       throw Error(source, 0, "out of memory: cannot hold the " + std::to_string(*known_size) + " bytes of the file");
     }
-    bytes.append(magic, got);
-    read_bounded(in, bytes, source, kMaxGalleryBytes, "kMaxGalleryBytes");
   }
-  if (bytes.empty()) check_gallery_magic(bytes, source);
+  const std::size_t cap = static_cast<std::size_t>(std::min<std::uint64_t>(kMaxGalleryBytes, allowed.max));
+  if (!read_bounded(in, bytes, source, cap))
+    throw Error(source, 0,
+                cap == kMaxGalleryBytes ? "input larger than kMaxGalleryBytes (" + std::to_string(cap) + ")"
+                                        : "input longer than " + std::to_string(cap) + " bytes, but " + header_says());
   return bytes;
 }
 
@@ -209,42 +290,15 @@ void enrol_loaded(G& g, IdentityId id, typename G::signature_type sig, std::uint
   }
   detail::ByteReader h(bytes.substr(0, bytes.size() - kTrailer), source);
   h.skip(12, "magic and version");
-  info.descriptor = h.str("descriptor name", false);
-  info.distance = h.str("distance name", true);
-  const std::uint8_t e = h.u8("element type");
-  if (e != static_cast<std::uint8_t>(GalleryElement::kF32) && e != static_cast<std::uint8_t>(GalleryElement::kU8))
-    h.fail("unknown element type code " + std::to_string(e) + " (1 = f32, 2 = u8)");
-  info.element = static_cast<GalleryElement>(e);
-  const std::uint32_t dims = h.u32("dims");
-  if (dims > kMaxGalleryDims)
-    h.fail("absurd dims " + std::to_string(dims) + " (at most " + std::to_string(kMaxGalleryDims) + ")");
-  info.dims = static_cast<int>(dims);
-  info.joint_set = h.str("joint-set name", false);
-  const std::uint32_t joints = h.u32("joint count");
-  if (joints < 1 || joints > 32) h.fail("joint count " + std::to_string(joints) + " outside 1..32");
-  info.joints = static_cast<int>(joints);
-  info.min_common_joints = h.i32("min_common_joints");
-  if (info.min_common_joints < 1 || info.min_common_joints > info.joints)
-    h.fail("min_common_joints " + std::to_string(info.min_common_joints) + " outside 1.." +
-           std::to_string(info.joints) + " (the joint count)");
-  info.identities = h.u64("identity count");
-  info.signatures = h.u64("signature count");
-  info.body_offset = h.pos();
+  detail::read_gallery_header(h, info);
   // Bound the counts by the bytes that are there before anything is reserved: a signature needs
   // at least its id, its mask and one row.
   const std::size_t esize = info.element == GalleryElement::kF32 ? 4 : 1;
-  const std::uint64_t min_sig = 12 + static_cast<std::uint64_t>(dims) * esize;
+  const std::uint64_t min_sig = 12 + static_cast<std::uint64_t>(info.dims) * esize;
   if (info.signatures > h.left() / min_sig)
     h.fail("absurd signature count " + std::to_string(info.signatures) + " for the " + std::to_string(h.left()) +
            " bytes that follow");
-  if (info.identities > info.signatures)
-    h.fail("identity count " + std::to_string(info.identities) + " exceeds the signature count " +
-           std::to_string(info.signatures));
-  if (info.signatures > 0 && dims == 0) h.fail("dims 0 in a non-empty gallery");
-  // An empty Gallery has no row length, and save_gallery writes 0: anything else is not a file
-  // we wrote (found by fuzz_gallery_file: such a file loaded, but did not save back identically).
-  if (info.signatures == 0 && dims != 0) h.fail("dims " + std::to_string(dims) + " in an empty gallery (expected 0)");
-  if (info.signatures > 0 && info.identities == 0) h.fail("signatures without identities");
+  detail::check_gallery_counts(h, info);
   return info;
 }
 

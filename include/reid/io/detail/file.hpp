@@ -65,32 +65,35 @@ inline void refuse_nul(const std::filesystem::path& p) {
 }
 
 /// Appends the rest of `in` to `out` in pieces of at most kReadPiece bytes, never letting `out`
-/// grow beyond `cap` bytes. Throws reid::Error(source, 0, what) when there is more, naming
-/// `limit_name` (the setting or constant to raise), and when memory runs out (instead of
-/// letting std::bad_alloc escape).
-inline void read_bounded(std::istream& in, std::string& out, const std::string& source, std::size_t cap,
-                         const char* limit_name) {
+/// grow beyond `cap` bytes. Returns true at the end of the input, false when there is more than
+/// `cap` (one byte more is looked at, not read). Throws reid::Error(source, 0, "out of memory
+/// ...") when memory runs out, instead of letting std::bad_alloc escape.
+[[nodiscard]] inline bool read_bounded(std::istream& in, std::string& out, const std::string& source, std::size_t cap) {
   std::streambuf* buf = in.rdbuf();
-  if (buf == nullptr) return;
+  if (buf == nullptr) return true;
   try {
     for (;;) {
-      if (out.size() >= cap) {
-        // One byte more tells "exactly cap bytes" from "larger".
-        if (std::char_traits<char>::eq_int_type(buf->sgetc(), std::char_traits<char>::eof())) return;
-        throw Error(source, 0,
-                    "input larger than " + std::to_string(cap) + " bytes (" + limit_name + "; raise it to read more)");
-      }
+      if (out.size() >= cap) return std::char_traits<char>::eq_int_type(buf->sgetc(), std::char_traits<char>::eof());
       const std::size_t want = std::min(kReadPiece, cap - out.size());
       const std::size_t old = out.size();
       out.resize(old + want);
       const std::streamsize n = buf->sgetn(&out[old], static_cast<std::streamsize>(want));
       out.resize(old + static_cast<std::size_t>(n > 0 ? n : 0));
-      if (n <= 0) return;
+      if (n <= 0) return true;
     }
   } catch (const std::bad_alloc&) {
     throw Error(source, 0,
                 "out of memory after reading " + std::to_string(out.size()) + " bytes (the input is too large)");
   }
+}
+
+/// read_bounded, throwing reid::Error(source, 0, "input larger than cap bytes (limit_name; raise
+/// it to read more)") when there is more.
+inline void read_bounded_or_throw(std::istream& in, std::string& out, const std::string& source, std::size_t cap,
+                                  const char* limit_name) {
+  if (!read_bounded(in, out, source, cap))
+    throw Error(source, 0,
+                "input larger than " + std::to_string(cap) + " bytes (" + limit_name + "; raise it to read more)");
 }
 
 #if REID_IO_POSIX
