@@ -2,25 +2,11 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
-// Saving and loading an enrolled Gallery: a versioned, little-endian binary file.
+// Saving and loading an enrolled Gallery as a "REIDGAL1" file: the format, its header and the
+// bounded reading are in io/gallery_format.hpp (included here); this header adds the Gallery
+// types: serialize_gallery / write_gallery / save_gallery and parse_gallery / read_gallery /
+// load_gallery.
 //
-// Format "REIDGAL1", version 1 (all integers little-endian, floats as IEEE-754 binary32 bits):
-//   offset 0   8 bytes   magic "REIDGAL1"
-//              u32       format version (1)
-//              str       descriptor name (the caller's, e.g. "sift")          str = u16 length + bytes,
-//              str       distance name (Dist::kName, "" when it has none)         1..255 printable ASCII
-//              u8        element type: 1 = f32, 2 = u8                            ("" allowed for distance)
-//              u32       dims: elements per row (0 exactly when the gallery is empty)
-//              str       joint-set name (JS::kName)
-//              u32       joint count (JS::kCount)
-//              i32       Gallery::Setting::min_common_joints
-//              u64       identity count
-//              u64       signature count
-//   per signature, in enrolment order:
-//              i64       identity id
-//              u32       joint mask (bit j = joint j present)
-//              popcount(mask) * dims elements: the packed rows, ascending joint order
-//   trailer    u64       FNV-1a 64 of every byte before it
 // Enrolling the signatures again in file order rebuilds the same identity order, so match()
 // returns identical scores. save_gallery writes a new, exclusively created temporary file in the
 // same folder and renames it (detail::replace_file), so an interrupted save never leaves a
@@ -28,63 +14,29 @@
 // reads anything else, and reads in bounded pieces: a huge or endless input (a 10 GB file of
 // zeros, /dev/zero) is refused at once, and running out of memory is a reid::Error.
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <istream>
 #include <limits>
 #include <new>
-#include <optional>
 #include <ostream>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <unordered_set>
 #include <vector>
 
-#include "reid/core/assert.hpp"
 #include "reid/core/error.hpp"
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/signature.hpp"
 #include "reid/io/detail/binary.hpp"
 #include "reid/io/detail/file.hpp"
+#include "reid/io/gallery_format.hpp"
 #include "reid/io/text.hpp"
 #include "reid/matching/gallery.hpp"
 
 namespace reid::io {
-
-inline constexpr std::string_view kGalleryMagic = "REIDGAL1";
-inline constexpr std::uint32_t kGalleryVersion = 1;
-inline constexpr std::uint32_t kMaxGalleryDims = 1u << 16;  ///< larger dims are refused
-/// Larger files and streams are refused (before reading, when the size is known).
-inline constexpr std::size_t kMaxGalleryBytes = std::size_t{1} << 32;
-
-/// Element type of the stored rows.
-enum class GalleryElement : std::uint8_t { kF32 = 1, kU8 = 2 };
-
-[[nodiscard]] constexpr std::string_view to_string(GalleryElement e) noexcept {
-  return e == GalleryElement::kF32 ? "f32" : e == GalleryElement::kU8 ? "u8" : "unknown";
-}
-
-/// What a gallery file's header says (inspect_gallery reads it without knowing the types).
-/// A plain value.
-struct GalleryFileInfo {
-  std::uint32_t version = 0;
-  std::string descriptor;
-  std::string distance;
-  GalleryElement element = GalleryElement::kF32;
-  int dims = 0;
-  std::string joint_set;
-  int joints = 0;
-  int min_common_joints = 1;
-  std::uint64_t identities = 0;
-  std::uint64_t signatures = 0;
-  std::size_t body_offset = 0;  ///< first byte of the signatures
-};
 
 namespace detail {
 
@@ -115,136 +67,6 @@ struct distance_name<D, std::void_t<decltype(D::kName)>> {
   static constexpr std::string_view value = D::kName;
 };
 
-/// Throws reid::Error(source, 0, what) unless `bytes` starts with the gallery magic (an empty
-/// input, another file, a truncated magic, another format generation each have their message).
-inline void check_gallery_magic(std::string_view bytes, const std::string& source) {
-  if (bytes.empty()) throw Error(source, 0, "empty file (expected a reid gallery, magic REIDGAL1)");
-  if (bytes.substr(0, 7) != kGalleryMagic.substr(0, 7))
-    throw Error(source, 0, "not a reid gallery file (the magic is not " + std::string(kGalleryMagic) + ")");
-  if (bytes.size() < kGalleryMagic.size()) throw Error(source, 0, "truncated: the file ends inside the magic");
-  if (bytes.substr(0, 8) != kGalleryMagic)
-    throw Error(source, 0,
-                "unsupported gallery format " + quote(bytes.substr(0, 8)) + ", this reader knows " +
-                    std::string(kGalleryMagic));
-}
-
-/// Reads the header fields after the magic and the version (descriptor name .. signature count)
-/// into `info` and checks each on its own; `h` must stand after the version.
-inline void read_gallery_header(ByteReader& h, GalleryFileInfo& info) {
-  info.descriptor = h.str("descriptor name", false);
-  info.distance = h.str("distance name", true);
-  const std::uint8_t e = h.u8("element type");
-  if (e != static_cast<std::uint8_t>(GalleryElement::kF32) && e != static_cast<std::uint8_t>(GalleryElement::kU8))
-    h.fail("unknown element type code " + std::to_string(e) + " (1 = f32, 2 = u8)");
-  info.element = static_cast<GalleryElement>(e);
-  const std::uint32_t dims = h.u32("dims");
-  if (dims > kMaxGalleryDims)
-    h.fail("absurd dims " + std::to_string(dims) + " (at most " + std::to_string(kMaxGalleryDims) + ")");
-  info.dims = static_cast<int>(dims);
-  info.joint_set = h.str("joint-set name", false);
-  const std::uint32_t joints = h.u32("joint count");
-  if (joints < 1 || joints > 32) h.fail("joint count " + std::to_string(joints) + " outside 1..32");
-  info.joints = static_cast<int>(joints);
-  info.min_common_joints = h.i32("min_common_joints");
-  if (info.min_common_joints < 1 || info.min_common_joints > info.joints)
-    h.fail("min_common_joints " + std::to_string(info.min_common_joints) + " outside 1.." +
-           std::to_string(info.joints) + " (the joint count)");
-  info.identities = h.u64("identity count");
-  info.signatures = h.u64("signature count");
-  info.body_offset = h.pos();
-}
-
-/// The header's counts checked against each other (not against the bytes that follow).
-inline void check_gallery_counts(const ByteReader& h, const GalleryFileInfo& info) {
-  if (info.identities > info.signatures)
-    h.fail("identity count " + std::to_string(info.identities) + " exceeds the signature count " +
-           std::to_string(info.signatures));
-  if (info.signatures > 0 && info.dims == 0) h.fail("dims 0 in a non-empty gallery");
-  // An empty Gallery has no row length, and save_gallery writes 0: anything else is not a file
-  // we wrote (found by fuzz_gallery_file: such a file loaded, but did not save back identically).
-  if (info.signatures == 0 && info.dims != 0)
-    h.fail("dims " + std::to_string(info.dims) + " in an empty gallery (expected 0)");
-  if (info.signatures > 0 && info.identities == 0) h.fail("signatures without identities");
-}
-
-/// Most bytes a header can take: magic, version, three names of 255 bytes, the fixed fields.
-inline constexpr std::size_t kMaxGalleryHeaderBytes = 8 + 4 + 3 * (2 + 255) + 1 + 4 + 4 + 4 + 8 + 8;
-
-/// Smallest and largest file a header allows: every signature has its id, its mask and one to
-/// JS::kCount rows (saturated at the largest std::uint64_t).
-struct GallerySizeBounds {
-  std::uint64_t min = 0, max = 0;
-};
-[[nodiscard]] inline GallerySizeBounds gallery_size_bounds(const GalleryFileInfo& info) noexcept {
-  const std::uint64_t row = static_cast<std::uint64_t>(info.dims) * (info.element == GalleryElement::kF32 ? 4u : 1u);
-  const std::uint64_t fixed = static_cast<std::uint64_t>(info.body_offset) + 8;
-  const auto total = [&](std::uint64_t per) {
-    return info.signatures > (std::numeric_limits<std::uint64_t>::max() - fixed) / per
-               ? std::numeric_limits<std::uint64_t>::max()
-               : fixed + info.signatures * per;
-  };
-  return {total(12 + row), total(12 + static_cast<std::uint64_t>(info.joints) * row)};
-}
-
-/// The bytes of a gallery stream, read without trusting it: when `known_size` (a regular file's
-/// size) is given it is checked against kMaxGalleryBytes before anything is read; the magic is
-/// checked on the first 8 bytes, then the header (at most kMaxGalleryHeaderBytes) is read and
-/// checked, and the size it allows (gallery_size_bounds) is compared with `known_size`; only then
-/// is the rest read, in pieces of at most kReadPiece bytes, never more than the header allows nor
-/// kMaxGalleryBytes. Running out of memory is a reid::Error(source, 0, "out of memory ...").
-[[nodiscard]] inline std::string read_gallery_bytes(std::istream& in, const std::string& source,
-                                                    std::optional<std::uintmax_t> known_size = std::nullopt) {
-  if (known_size && *known_size > kMaxGalleryBytes)
-    throw Error(source, 0,
-                "file of " + std::to_string(*known_size) + " bytes is larger than kMaxGalleryBytes (" +
-                    std::to_string(kMaxGalleryBytes) + "): not a gallery this reader loads");
-  std::string bytes;
-  char magic[8];
-  std::size_t got = 0;
-  if (std::streambuf* buf = in.rdbuf()) {
-    while (got < sizeof magic) {
-      const std::streamsize n = buf->sgetn(magic + got, static_cast<std::streamsize>(sizeof magic - got));
-      if (n <= 0) break;
-      got += static_cast<std::size_t>(n);
-    }
-  }
-  check_gallery_magic(std::string_view(magic, got), source);
-  bytes.append(magic, got);
-  // The header next, and from it the sizes a file with this header can have: a file of another
-  // size is refused before its body is read; a stream is read no further than the largest.
-  (void)read_bounded(in, bytes, source, kMaxGalleryHeaderBytes);
-  ByteReader h(bytes, source);
-  h.skip(8, "magic");
-  GalleryFileInfo info;
-  info.version = h.u32("format version");
-  if (info.version != kGalleryVersion)
-    h.fail("unsupported format version " + std::to_string(info.version) + ", expected " +
-           std::to_string(kGalleryVersion));
-  read_gallery_header(h, info);
-  check_gallery_counts(h, info);
-  const GallerySizeBounds allowed = gallery_size_bounds(info);
-  const auto header_says = [&] {
-    return "its header (" + std::to_string(info.signatures) + " signatures of " + std::to_string(info.dims) +
-           " elements, " + std::to_string(info.joints) + " joints) allows " + std::to_string(allowed.min) + ".." +
-           std::to_string(allowed.max) + " bytes: truncated, or not what save_gallery wrote";
-  };
-  if (known_size && (*known_size < allowed.min || *known_size > allowed.max))
-    throw Error(source, 0, "file of " + std::to_string(*known_size) + " bytes, but " + header_says());
-  if (known_size) {
-    try {
-      bytes.reserve(static_cast<std::size_t>(*known_size));
-    } catch (const std::exception&) {  // std::bad_alloc, std::length_error
-      throw Error(source, 0, "out of memory: cannot hold the " + std::to_string(*known_size) + " bytes of the file");
-    }
-  }
-  const std::size_t cap = static_cast<std::size_t>(std::min<std::uint64_t>(kMaxGalleryBytes, allowed.max));
-  if (!read_bounded(in, bytes, source, cap))
-    throw Error(source, 0,
-                cap == kMaxGalleryBytes ? "input larger than kMaxGalleryBytes (" + std::to_string(cap) + ")"
-                                        : "input longer than " + std::to_string(cap) + " bytes, but " + header_says());
-  return bytes;
-}
-
 /// Enrols a signature read from a file; a refusal (Status other than kOk, e.g. kLengthMismatch
 /// or kNonFiniteDescriptor) is a reid::Error(source, 0, what) naming the signature's index, its
 /// identity and the reason, never a signature dropped in silence.
@@ -256,53 +78,9 @@ void enrol_loaded(G& g, IdentityId id, typename G::signature_type sig, std::uint
                 "signature " + std::to_string(index) + " (identity " + std::to_string(id) +
                     ") was refused by the gallery: " + reid::to_string(st));
 }
-
 }  // namespace detail
 
-/// Checks the magic, the version and the checksum, and reads the header. Does not need the types:
-/// use it to find out what a file holds. Throws reid::Error(source, 0, "at byte N: what") for a
-/// file that is not a reid gallery, another format version, a checksum mismatch (a truncated or
-/// corrupted file), an unknown element type, absurd dims or counts, a min_common_joints outside
-/// 1..joint count.
-[[nodiscard]] inline GalleryFileInfo inspect_gallery(std::string_view bytes,
-                                                     const std::string& source = std::string(kMemorySource)) {
-  detail::check_gallery_magic(bytes, source);
-  detail::ByteReader r(bytes, source);
-  (void)r.le(8, "magic");
-  GalleryFileInfo info;
-  info.version = r.u32("format version");
-  if (info.version != kGalleryVersion)
-    r.fail("unsupported format version " + std::to_string(info.version) + ", expected " +
-           std::to_string(kGalleryVersion));
-  constexpr std::size_t kTrailer = 8;
-  if (bytes.size() < 12 + kTrailer)
-    throw Error(source, 0, "truncated: " + std::to_string(bytes.size()) + " bytes is shorter than any gallery file");
-  {
-    const std::string_view payload = bytes.substr(0, bytes.size() - kTrailer);
-    detail::ByteReader t(bytes.substr(payload.size()), source);
-    const std::uint64_t stored = t.u64("checksum");
-    const std::uint64_t computed = detail::fnv1a64(payload);
-    if (stored != computed)
-      throw Error(source, 0,
-                  "checksum mismatch (file of " + std::to_string(bytes.size()) +
-                      " bytes is truncated or corrupted): stored " + std::to_string(stored) + ", computed " +
-                      std::to_string(computed));
-  }
-  detail::ByteReader h(bytes.substr(0, bytes.size() - kTrailer), source);
-  h.skip(12, "magic and version");
-  detail::read_gallery_header(h, info);
-  // Bound the counts by the bytes that are there before anything is reserved: a signature needs
-  // at least its id, its mask and one row.
-  const std::size_t esize = info.element == GalleryElement::kF32 ? 4 : 1;
-  const std::uint64_t min_sig = 12 + static_cast<std::uint64_t>(info.dims) * esize;
-  if (info.signatures > h.left() / min_sig)
-    h.fail("absurd signature count " + std::to_string(info.signatures) + " for the " + std::to_string(h.left()) +
-           " bytes that follow");
-  detail::check_gallery_counts(h, info);
-  return info;
-}
-
-/// Serialises a gallery (see the format at the top of this header). `descriptor` names the
+/// Serialises a gallery (see the format in io/gallery_format.hpp). `descriptor` names the
 /// descriptor that made the rows (1..255 printable ASCII, e.g. "sift"); load_gallery checks it.
 /// Throws reid::Error(source, 0, what) for a bad descriptor name, a non-finite float row element
 /// or a Setting::min_common_joints outside 1..JS::kCount (such a file could not be loaded back).
@@ -492,12 +270,6 @@ template <class T, class JS, class Dist = typename reid::detail::default_distanc
   auto in = open_input(path);
   return parse_gallery<T, JS, Dist>(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)),
                                     descriptor, dims, path.string(), dist);
-}
-
-/// inspect_gallery over a file (read as load_gallery reads it).
-[[nodiscard]] inline GalleryFileInfo inspect_gallery_file(const std::filesystem::path& path) {
-  auto in = open_input(path);
-  return inspect_gallery(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)), path.string());
 }
 
 }  // namespace reid::io

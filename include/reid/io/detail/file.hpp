@@ -37,9 +37,9 @@
 
 namespace reid::io::detail {
 
-/// Bytes read from a stream at a time by read_bounded: what a hostile input can make a reader
-/// allocate beyond the bytes it really sent.
-inline constexpr std::size_t kReadPiece = std::size_t{1} << 20;
+/// Bytes read from a stream at a time by read_bounded (into a buffer on the stack, then appended:
+/// the string grows with the bytes that really arrive, never by a piece ahead of them).
+inline constexpr std::size_t kReadPiece = std::size_t{1} << 14;
 
 /// `p` as it is shown in errors: printable ASCII kept, other bytes (a NUL among them) as \xNN.
 [[nodiscard]] inline std::string path_text(const std::filesystem::path& p) { return escape(p.string(), 4096); }
@@ -68,18 +68,18 @@ inline void refuse_nul(const std::filesystem::path& p) {
 /// grow beyond `cap` bytes. Returns true at the end of the input, false when there is more than
 /// `cap` (one byte more is looked at, not read). Throws reid::Error(source, 0, "out of memory
 /// ...") when memory runs out, instead of letting std::bad_alloc escape.
-[[nodiscard]] inline bool read_bounded(std::istream& in, std::string& out, const std::string& source, std::size_t cap) {
+[[nodiscard]] inline bool read_bounded(std::istream& in, std::string& out, const std::string& source,
+                                       std::size_t cap) {
   std::streambuf* buf = in.rdbuf();
   if (buf == nullptr) return true;
+  char piece[kReadPiece];
   try {
     for (;;) {
       if (out.size() >= cap) return std::char_traits<char>::eq_int_type(buf->sgetc(), std::char_traits<char>::eof());
       const std::size_t want = std::min(kReadPiece, cap - out.size());
-      const std::size_t old = out.size();
-      out.resize(old + want);
-      const std::streamsize n = buf->sgetn(&out[old], static_cast<std::streamsize>(want));
-      out.resize(old + static_cast<std::size_t>(n > 0 ? n : 0));
+      const std::streamsize n = buf->sgetn(piece, static_cast<std::streamsize>(want));
       if (n <= 0) return true;
+      out.append(piece, static_cast<std::size_t>(n));
     }
   } catch (const std::bad_alloc&) {
     throw Error(source, 0,
