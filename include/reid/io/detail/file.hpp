@@ -68,8 +68,7 @@ inline void refuse_nul(const std::filesystem::path& p) {
 /// grow beyond `cap` bytes. Returns true at the end of the input, false when there is more than
 /// `cap` (one byte more is looked at, not read). Throws reid::Error(source, 0, "out of memory
 /// ...") when memory runs out, instead of letting std::bad_alloc escape.
-[[nodiscard]] inline bool read_bounded(std::istream& in, std::string& out, const std::string& source,
-                                       std::size_t cap) {
+[[nodiscard]] inline bool read_bounded(std::istream& in, std::string& out, const std::string& source, std::size_t cap) {
   std::streambuf* buf = in.rdbuf();
   if (buf == nullptr) return true;
   char piece[kReadPiece];
