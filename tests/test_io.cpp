@@ -1097,9 +1097,9 @@ TEST(GalleryFile, SavingRefusesWhatCouldNotBeLoaded) {
   reid::Signature<float, reid::KinectV1> s(2);
   const float row[2] = {1.f, std::numeric_limits<float>::quiet_NaN()};
   s.push_row(0, row);
-  ASSERT_EQ(g.enrol(1, s), reid::Status::kOk);
-  EXPECT_REID_ERROR(reid::io::serialize_gallery(g, "sift", "g.bin"), "g.bin", 0,
-                    "has a non-finite element; refusing to save");
+  // A NaN row never gets in (issue 6: it used to, and then the whole gallery could not be saved).
+  EXPECT_EQ(g.enrol(1, s), reid::Status::kNonFiniteDescriptor);
+  EXPECT_EQ(g.size(), 0u);
   EXPECT_REID_ERROR(reid::io::serialize_gallery(FloatGallery{}, "", "g.bin"), "g.bin", 0,
                     "descriptor name must be 1..255");
   EXPECT_REID_ERROR(reid::io::serialize_gallery(FloatGallery{}, "a\nb", "g.bin"), "g.bin", 0,

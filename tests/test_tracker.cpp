@@ -2,6 +2,7 @@
 // Copyright (c) 2026 the reid developers
 // Getting a tracker's skeleton in: the joint sets against the trackers' own orders, from_tracker
 // (units, axes, confidences), joint-set mapping, and the scale check on made-up and real people.
+#include <cstdlib>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -297,6 +298,14 @@ TEST(FromTracker, NonFiniteJointsAreMissingAndDropNotTrackedFalseKeepsLostPositi
 
 int g_failed_checks = 0;
 void counting_handler(const char*, const char*, const char*, int) { ++g_failed_checks; }
+void read_fifteen_joints_with_ten_confidences_and_a_returning_handler() {
+  reid::set_assertion_handler(&counting_handler);
+  std::array<float, 45> all{};
+  std::array<float, 10> confidence{};
+  (void)reid::from_tracker<reid::Nite2>({all.data(), 15}, reid::TrackerFrame::camera(),
+                                        reid::TrackerConfidences{confidence.data(), 10});
+  std::exit(0);
+}
 
 TEST(FromTracker, AWrongJointCountIsAProgrammerErrorThatNeverReadsPastTheArrays) {
   std::array<float, 30> xyz{};  // 10 joints, Nite2 has 15
@@ -305,16 +314,9 @@ TEST(FromTracker, AWrongJointCountIsAProgrammerErrorThatNeverReadsPastTheArrays)
   confidence.fill(1.f);
   EXPECT_THROW((void)reid::from_tracker<Nite2>({xyz.data(), 10}, reid::TrackerFrame::camera()), reid::AssertionError);
   EXPECT_THROW((void)reid::from_tracker<Nite2>({nullptr, 15}, reid::TrackerFrame::camera()), reid::AssertionError);
-  // With a handler that returns, only the joints both arrays hold are read (ASan would see more).
-  const auto old = reid::set_assertion_handler(&counting_handler);
-  g_failed_checks = 0;
-  std::array<float, 45> all{};
-  all.fill(1.f);
-  const auto s = reid::from_tracker<Nite2>({all.data(), 15}, reid::TrackerFrame::camera(),
-                                           reid::TrackerConfidences{confidence.data(), 10});
-  reid::set_assertion_handler(old);
-  EXPECT_EQ(g_failed_checks, 1);
-  for (int j = 0; j < 15; ++j) EXPECT_EQ(s.tracked(j), j < 10) << j;
+  // A handler that returns does not let from_tracker go on reading: reid aborts (core/assert.hpp).
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(read_fifteen_joints_with_ten_confidences_and_a_returning_handler(), "");
 }
 
 // ---- check_skeleton_scale -----------------------------------------------------------------------
