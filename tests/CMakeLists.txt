@@ -102,6 +102,9 @@ add_executable(test_odr odr/odr_a.cpp odr/odr_b.cpp)
 target_link_libraries(test_odr PRIVATE reid::opencv reid::flann reid_warnings)
 add_test(NAME odr.two_translation_units_link_and_run COMMAND test_odr)
 
+# Steady-state allocations, counted through a replaced global operator new (its own program).
+reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
+
 # Concurrency (also run under ThreadSanitizer: cmake --preset tsan).
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 

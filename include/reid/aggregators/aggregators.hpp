@@ -100,8 +100,16 @@ struct Vote {
       const std::size_t n = s.scores.size();
       order.resize(n);
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return s.scores[a] < s.scores[b]; });
+      // Ascending score, ties by position (a stable order; std::stable_sort would allocate a
+      // buffer on every frame). NaN ranks as +infinity so the order stays strict and weak.
+      const auto key = [&](std::size_t i) {
+        const float v = s.scores[i];
+        return std::isnan(v) ? std::numeric_limits<float>::infinity() : v;
+      };
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const float ka = key(a), kb = key(b);
+        return ka < kb || (ka == kb && a < b);
+      });
       if (n == 0 || !std::isfinite(s.scores[order[0]])) return;  // frame matched nobody
       for (std::size_t r = 0; r < n; ++r) {
         bool created = false;
