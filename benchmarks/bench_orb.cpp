@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// ORB at the 20 joints of a standing person: reid::cv_adapter::Orb (local windows) against
+// ORB at the 20 joints of a standing person: reid::opencv::Orb (local windows) against
 // OpenCV's whole-image cv::ORB::compute (OpenCvOrb). The radius comes from SPS Eq. 1 with
 // R = 0.10 m, z = 2.5 m, f = 525 px (640x480) or 1050 px (1280x960). The image is the real
 // uva-cv2-person-turn frame 0 (resized for 1280x960) when present, else a procedural texture.
@@ -33,7 +33,7 @@ using reid::bench::standing_person;
 template <class Descriptor>
 void orb_extract(benchmark::State& state, int width, int height, int joints) {
   const cv::Mat img = bench_image(width, height);
-  const reid::ImageView view = *reid::cv_adapter::view_of(img);
+  const reid::ImageView view = *reid::opencv::view_of(img);
   const reid::PinholeCamera cam = reid::PinholeCamera{}.scaled(static_cast<float>(width) / 640.f);  // f = 525 or 1050
   reid::SkeletonJoints<reid::KinectV1> source;
   source.setting.radius_m = 0.10f;
@@ -51,29 +51,29 @@ void orb_extract(benchmark::State& state, int width, int height, int joints) {
   state.counters["joints"] = static_cast<double>(kps.size());
   state.counters["described"] = described;
   state.counters["radius_px"] = kps.empty() ? 0.0 : static_cast<double>(kps[0].radius);
-  state.counters["level"] = kps.empty() ? 0.0 : reid::cv_adapter::Orb{}.level_for(kps[0].radius);
+  state.counters["level"] = kps.empty() ? 0.0 : reid::opencv::Orb{}.level_for(kps[0].radius);
 }
 
 // Wall-clock time: OpenCV may spread its resize over threads, ours runs on the caller's.
 const int kRegistered = [] {
-  benchmark::RegisterBenchmark("orb_extract/opencv/640x480", orb_extract<reid::cv_adapter::OpenCvOrb>, 640, 480, 20)
+  benchmark::RegisterBenchmark("orb_extract/opencv/640x480", orb_extract<reid::opencv::OpenCvOrb>, 640, 480, 20)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("orb_extract/reid/640x480", orb_extract<reid::cv_adapter::Orb>, 640, 480, 20)
+  benchmark::RegisterBenchmark("orb_extract/reid/640x480", orb_extract<reid::opencv::Orb>, 640, 480, 20)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960", orb_extract<reid::cv_adapter::OpenCvOrb>, 1280, 960, 20)
+  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960", orb_extract<reid::opencv::OpenCvOrb>, 1280, 960, 20)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("orb_extract/reid/1280x960", orb_extract<reid::cv_adapter::Orb>, 1280, 960, 20)
+  benchmark::RegisterBenchmark("orb_extract/reid/1280x960", orb_extract<reid::opencv::Orb>, 1280, 960, 20)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   // Scaling with the number of joints: one joint (the hip centre) instead of twenty.
-  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960/1joint", orb_extract<reid::cv_adapter::OpenCvOrb>, 1280,
+  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960/1joint", orb_extract<reid::opencv::OpenCvOrb>, 1280,
                                960, 1)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("orb_extract/reid/1280x960/1joint", orb_extract<reid::cv_adapter::Orb>, 1280, 960, 1)
+  benchmark::RegisterBenchmark("orb_extract/reid/1280x960/1joint", orb_extract<reid::opencv::Orb>, 1280, 960, 1)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   return 0;

@@ -2,7 +2,7 @@
 // Copyright (c) 2026 the reid developers
 
 // SIFT at the 20 joints of a standing person: reid::Sift (local patches) against OpenCV's
-// whole-image cv::SIFT::compute (reid::cv_adapter::OpenCvSift), grey conversion included on
+// whole-image cv::SIFT::compute (reid::opencv::OpenCvSift), grey conversion included on
 // both sides. The radius comes from SPS Eq. 1 with R = 0.10 m, z = 2.5 m, f = 525 px
 // (640x480) or 1050 px (1280x960). The image is the real uva-cv2-person-turn frame 0
 // (resized for 1280x960) when present, else a procedural texture.
@@ -89,7 +89,7 @@ void sift_extract(benchmark::State& state, int width, int height, int opencv_thr
   const int threads_before = cv::getNumThreads();
   if (opencv_threads > 0) cv::setNumThreads(opencv_threads);
   const cv::Mat img = bench_image(width, height);
-  const reid::ImageView view = *reid::cv_adapter::view_of(img);
+  const reid::ImageView view = *reid::opencv::view_of(img);
   const reid::PinholeCamera cam = reid::PinholeCamera{}.scaled(static_cast<float>(width) / 640.f);  // f = 525 or 1050
   reid::SkeletonJoints<reid::KinectV1> source;
   source.setting.radius_m = 0.10f;
@@ -119,7 +119,7 @@ void sift_extract(benchmark::State& state, int width, int height, int opencv_thr
 // Wall-clock time: OpenCV may spread its blurs over threads, ours runs on the caller's.
 const int kRegistered = [] {
   using reid::Sift;
-  using reid::cv_adapter::OpenCvSift;
+  using reid::opencv::OpenCvSift;
   for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1280, 960}}) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     benchmark::RegisterBenchmark(("sift_extract/opencv/" + size).c_str(), sift_extract<OpenCvSift, Sift>, w, h, 0)

@@ -20,7 +20,7 @@ endfunction()
 # Pure core (Eigen only).
 reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_synth.cpp test_io.cpp test_demo.cpp LIBS reid::reid)
 # OpenCV and FLANN adapters, checked against the references.
-reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_plot.cpp LIBS reid::opencv)
+reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_plot.cpp test_alloc_descriptors.cpp LIBS reid::opencv)
 reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
 
 # Downstream use: find_package after install, and add_subdirectory.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// reid::cv_adapter::Orb (local patches) against OpenCV's whole-image ORB (OpenCvOrb).
+// reid::opencv::Orb (local patches) against OpenCV's whole-image ORB (OpenCvOrb).
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,11 @@
 #include <cstdint>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <set>
+#include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "reid/core/concepts.hpp"
@@ -25,8 +28,8 @@
 namespace {
 
 using reid::Keypoint;
-using reid::cv_adapter::OpenCvOrb;
-using reid::cv_adapter::Orb;
+using reid::opencv::reference::OpenCvOrb;
+using reid::opencv::Orb;
 
 static_assert(reid::is_descriptor_v<Orb>);
 static_assert(reid::check_descriptor_and_distance<Orb, reid::Hamming>());
@@ -79,7 +82,7 @@ std::vector<Keypoint> spread_keypoints(int w, int h, int count, std::uint64_t se
     k.joint = i;
     k.radius = 5.f * std::pow(16.f, static_cast<float>(i) / static_cast<float>(count - 1));
     const float s = orb.layer_scale(orb.level_for(k.radius));
-    const float margin = std::max(32.f, (reid::cv_adapter::detail::kOrbHalf + 2) * s + 2.f);
+    const float margin = std::max(32.f, (reid::opencv::detail::kOrbHalf + 2) * s + 2.f);
     k.x = margin + static_cast<float>(rng.uniform()) * (static_cast<float>(w) - 2.f * margin);
     k.y = margin + static_cast<float>(rng.uniform()) * (static_cast<float>(h) - 2.f * margin);
     k.angle = static_cast<float>(rng.uniform() * 360.0 - 180.0);
@@ -109,7 +112,7 @@ struct HammingStats {
 
 /// Compares our rows with OpenCV's, keypoint by keypoint; both must describe every keypoint.
 HammingStats compare_with_opencv(const cv::Mat& img, const std::vector<Keypoint>& kps) {
-  const auto v = reid::cv_adapter::view_of(img);
+  const auto v = reid::opencv::view_of(img);
   EXPECT_TRUE(v.has_value());
   const Rows ours = run(Orb{}, *v, kps), ref = run(OpenCvOrb{}, *v, kps);
   HammingStats st;
@@ -166,16 +169,16 @@ TEST(OrbWindowResize, MatchesOpenCvInterLinearExactBitForBit) {
     const int x1 = x0 + static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw - x0));
     const int y1 = y0 + static_cast<int>(rng.next() % static_cast<std::uint64_t>(dh - y0));
     int sx0, sx1, sy0, sy1;
-    reid::cv_adapter::detail::source_span(x0, x1, w, dw, sx0, sx1);
-    reid::cv_adapter::detail::source_span(y0, y1, h, dh, sy0, sy1);
-    reid::cv_adapter::detail::LevelWindow in, out;
+    reid::opencv::detail::source_span(x0, x1, w, dw, sx0, sx1);
+    reid::opencv::detail::source_span(y0, y1, h, dh, sy0, sy1);
+    reid::opencv::detail::LevelWindow in, out;
     in.x0 = sx0;
     in.y0 = sy0;
     in.w = sx1 - sx0 + 1;
     in.h = sy1 - sy0 + 1;
     for (int y = sy0; y <= sy1; ++y)
       for (int x = sx0; x <= sx1; ++x) in.px.push_back(src.at<std::uint8_t>(y, x));
-    reid::cv_adapter::detail::resize_window(in, w, h, dw, dh, x0, y0, x1 - x0 + 1, y1 - y0 + 1, out);
+    reid::opencv::detail::resize_window(in, w, h, dw, dh, x0, y0, x1 - x0 + 1, y1 - y0 + 1, out);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
         ASSERT_EQ(out.px[static_cast<std::size_t>((y - y0) * out.w + (x - x0))], ref.at<std::uint8_t>(y, x))
@@ -223,10 +226,10 @@ TEST(Orb, EveryPixelFormatGivesTheRowsOfItsGreyImage) {
   cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
   auto kps = spread_keypoints(bgr.cols, bgr.rows, 12, 3);
   for (auto& k : kps) k.radius = std::min(k.radius, 25.f);  // stay inside a 320x240 image
-  const auto expect = run(Orb{}, *reid::cv_adapter::view_of(gray), kps);
+  const auto expect = run(Orb{}, *reid::opencv::view_of(gray), kps);
   const reid::ImageView views[] = {
-      *reid::cv_adapter::view_of(bgr), reid::ImageView(rgb.data, rgb.cols, rgb.rows, reid::PixelFormat::kRGB8),
-      *reid::cv_adapter::view_of(bgra), reid::ImageView(rgba.data, rgba.cols, rgba.rows, reid::PixelFormat::kRGBA8)};
+      *reid::opencv::view_of(bgr), reid::ImageView(rgb.data, rgb.cols, rgb.rows, reid::PixelFormat::kRGB8),
+      *reid::opencv::view_of(bgra), reid::ImageView(rgba.data, rgba.cols, rgba.rows, reid::PixelFormat::kRGBA8)};
   for (const auto& v : views) {
     const auto got = run(Orb{}, v, kps);
     EXPECT_EQ(got.ok, expect.ok);
@@ -246,11 +249,12 @@ TEST(Orb, AngleIsCounterClockwiseAndHandedToOpenCvAsClockwise) {
   k.y = 50.f;
   k.radius = 15.5f * 1.2f * 1.2f;
   k.angle = 30.f;
-  const cv::KeyPoint c = reid::cv_adapter::to_cv_keypoint(k, Orb{});
-  EXPECT_EQ(c.octave, 2);
-  EXPECT_FLOAT_EQ(c.angle, 330.f);
-  EXPECT_FLOAT_EQ(c.size, 31.f * 1.44f);
-  EXPECT_EQ(c.pt, cv::Point2f(100.f, 50.f));
+  const std::optional<cv::KeyPoint> c = reid::opencv::to_cv_keypoint(k, Orb{});
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->octave, 2);
+  EXPECT_FLOAT_EQ(c->angle, 330.f);
+  EXPECT_FLOAT_EQ(c->size, 31.f * 1.44f);
+  EXPECT_EQ(c->pt, cv::Point2f(100.f, 50.f));
   // A turned keypoint is a different row than the upright one.
   const cv::Mat img = procedural_image(320, 240, 1);
   std::vector<Keypoint> two(2, Keypoint{});
@@ -260,7 +264,7 @@ TEST(Orb, AngleIsCounterClockwiseAndHandedToOpenCvAsClockwise) {
     t.radius = 10.f;
   }
   two[1].angle = 45.f;
-  const auto r = run(Orb{}, *reid::cv_adapter::view_of(img), two);
+  const auto r = run(Orb{}, *reid::opencv::view_of(img), two);
   EXPECT_GT(reid::Hamming{}.row(r.row(0), r.row(1), 32), 0.f);
 }
 
@@ -279,9 +283,44 @@ TEST(Orb, LevelFollowsTheRadiusInLogScale) {
   EXPECT_EQ(coarse.level_for(31.f * 1.2f * 1.2f), 2);
 }
 
+TEST(Orb, ToCvKeypointIsEmptyExactlyWhenTheKeypointCannotBeDescribed) {
+  // One convention for both adapters (the SIFT overload too): std::optional, empty when the
+  // keypoint cannot be described in any image.
+  Keypoint good;
+  good.x = 10.f;
+  good.y = 20.f;
+  good.radius = 12.f;
+  ASSERT_TRUE(reid::opencv::to_cv_keypoint(good, Orb{}));
+  const float nan = std::nanf("");
+  std::vector<Keypoint> bad(6, good);
+  bad[0].x = nan;
+  bad[1].y = std::numeric_limits<float>::infinity();
+  bad[2].radius = 0.f;
+  bad[3].radius = nan;
+  bad[4].angle = nan;
+  bad[5].issue = reid::KeypointIssue::kMissing;
+  for (std::size_t i = 0; i < bad.size(); ++i) EXPECT_FALSE(reid::opencv::to_cv_keypoint(bad[i], Orb{})) << i;
+  Orb invalid;
+  invalid.setting.scale_factor = 2.5f;
+  EXPECT_FALSE(reid::opencv::to_cv_keypoint(good, invalid));
+}
+
+TEST(OpenCvAdapterNamespace, TheOldCvAdapterNameStillNamesTheSameTypes) {
+  // reid::cv_adapter is a deprecated alias of reid::opencv; the oracle lives in
+  // reid::opencv::reference and keeps its old name.
+  static_assert(std::is_same_v<reid::cv_adapter::Orb, reid::opencv::Orb>);
+  static_assert(std::is_same_v<reid::cv_adapter::OpenCvOrb, reid::opencv::reference::OpenCvOrb>);
+  static_assert(std::is_same_v<decltype(Orb::kName), const std::string_view>);
+  static_assert(std::is_same_v<decltype(OpenCvOrb::kName), const std::string_view>);
+  EXPECT_EQ(Orb::kName, "orb");
+  EXPECT_EQ(OpenCvOrb::kName, "opencv_orb");
+  const cv::Mat img(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_TRUE(reid::cv_adapter::view_of(img));
+}
+
 TEST(Orb, BadInputsAreFlaggedAndNeverCrash) {
   const cv::Mat img = procedural_image(320, 240, 9);
-  const auto v = *reid::cv_adapter::view_of(img);
+  const auto v = *reid::opencv::view_of(img);
   const float nan = std::nanf(""), inf = std::numeric_limits<float>::infinity();
   std::vector<Keypoint> kps(13);
   for (auto& k : kps) {
@@ -329,13 +368,13 @@ TEST(Orb, BadInputsAreFlaggedAndNeverCrash) {
   one[0].x = 5.f;
   one[0].y = 5.f;
   one[0].radius = 5.f;
-  EXPECT_EQ(run(Orb{}, *reid::cv_adapter::view_of(tiny), one).ok[0], 0);
-  EXPECT_EQ(run(OpenCvOrb{}, *reid::cv_adapter::view_of(tiny), one).ok[0], 0);
+  EXPECT_EQ(run(Orb{}, *reid::opencv::view_of(tiny), one).ok[0], 0);
+  EXPECT_EQ(run(OpenCvOrb{}, *reid::opencv::view_of(tiny), one).ok[0], 0);
 }
 
 TEST(Orb, ConcurrentCallsGiveTheSameRows) {
   const cv::Mat img = procedural_image(640, 480, 4);
-  const auto v = *reid::cv_adapter::view_of(img);
+  const auto v = *reid::opencv::view_of(img);
   const auto kps = spread_keypoints(img.cols, img.rows, 20, 5);
   const Orb orb;
   const Rows expect = run(orb, v, kps);
@@ -362,12 +401,12 @@ TEST(Orb, DescribesEveryJointOfAStandingPersonInTheSpsPipeline) {
   }
   const cv::Mat img = procedural_image(640, 480, 21);
   reid::SpsPipeline<reid::SkeletonJoints<J>, Orb> sps;
-  const auto ex = sps.extract(*reid::cv_adapter::view_of(img), s, reid::PinholeCamera{});
+  const auto ex = sps.extract(*reid::opencv::view_of(img), s, reid::PinholeCamera{});
   ASSERT_TRUE(ex.ok()) << reid::to_string(ex.status);
   EXPECT_EQ(ex.signature.joints(), J::kCount);
   EXPECT_EQ(ex.signature.dims(), 32);
   // Same rows as OpenCV's whole-image ORB on the pipeline's keypoints.
-  const Rows ref = run(OpenCvOrb{}, *reid::cv_adapter::view_of(img), ex.keypoints.points);
+  const Rows ref = run(OpenCvOrb{}, *reid::opencv::view_of(img), ex.keypoints.points);
   for (int j = 0; j < J::kCount; ++j)
     EXPECT_EQ(
         std::vector<std::uint8_t>(ex.signature.row(j), ex.signature.row(j) + 32),

@@ -86,10 +86,10 @@ TEST(PlotCmc, WritesAPngThatReadsBackWithTheRequestedSize) {
   const auto methods = paper_like_methods();
   for (const auto& [w, h] : {std::pair{800, 600}, std::pair{640, 480}, std::pair{1200, 500}}) {
     const std::string path = tmp_path("plot_size_" + std::to_string(w) + "x" + std::to_string(h) + ".png");
-    reid::cv_adapter::PlotSetting s;
+    reid::opencv::PlotSetting s;
     s.width = w;
     s.height = h;
-    reid::cv_adapter::write_cmc_plot(path, methods, s);
+    reid::opencv::write_cmc_plot(path, methods, s);
     const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty()) << path;
     EXPECT_EQ(img.cols, w);
@@ -101,9 +101,9 @@ TEST(PlotCmc, WritesAPngThatReadsBackWithTheRequestedSize) {
 TEST(PlotCmc, WritesExactlyTheRenderedImage) {
   const auto methods = paper_like_methods();
   const std::string path = tmp_path("plot_same.png");
-  reid::cv_adapter::write_cmc_plot(path, methods);
+  reid::opencv::write_cmc_plot(path, methods);
   const cv::Mat read = cv::imread(path, cv::IMREAD_COLOR);
-  const cv::Mat rendered = reid::cv_adapter::render_cmc_plot(methods);
+  const cv::Mat rendered = reid::opencv::render_cmc_plot(methods);
   ASSERT_EQ(read.size(), rendered.size());
   EXPECT_EQ(cv::norm(read, rendered, cv::NORM_INF), 0.0);
   std::filesystem::remove(path);
@@ -111,7 +111,7 @@ TEST(PlotCmc, WritesExactlyTheRenderedImage) {
 
 TEST(PlotCmc, IsNotBlankAndDrawsEveryCurveInItsColour) {
   const auto methods = paper_like_methods();
-  const cv::Mat img = reid::cv_adapter::render_cmc_plot(methods);
+  const cv::Mat img = reid::opencv::render_cmc_plot(methods);
   std::set<std::uint32_t> colours;
   for (int y = 0; y < img.rows; ++y)
     for (int x = 0; x < img.cols; ++x) {
@@ -121,7 +121,7 @@ TEST(PlotCmc, IsNotBlankAndDrawsEveryCurveInItsColour) {
   EXPECT_GT(colours.size(), 2 * methods.size() + 2);  // white, black, grid grey, curves and their anti-aliasing
   const cv::Rect all(0, 0, img.cols, img.rows);
   for (std::size_t i = 0; i < methods.size(); ++i)
-    EXPECT_GT(pixels_near(img, reid::cv_adapter::cmc_plot_colour(i), 12, all).size(), 300u) << methods[i].method;
+    EXPECT_GT(pixels_near(img, reid::opencv::cmc_plot_colour(i), 12, all).size(), 300u) << methods[i].method;
 }
 
 TEST(PlotCmc, CurvesSitAtTheirRatesOnALinearYAxis) {
@@ -129,11 +129,11 @@ TEST(PlotCmc, CurvesSitAtTheirRatesOnALinearYAxis) {
   // higher rates are drawn higher. Measured left of the legend, which sits lower right.
   const std::vector<MethodResult> methods = {flat_method("high", 0.9, 20), flat_method("mid", 0.6, 20),
                                              flat_method("low", 0.3, 20)};
-  const cv::Mat img = reid::cv_adapter::render_cmc_plot(methods);
+  const cv::Mat img = reid::opencv::render_cmc_plot(methods);
   const cv::Rect band(img.cols / 5, 0, img.cols / 4, img.rows);
   std::vector<double> rows;
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    const auto pts = pixels_near(img, reid::cv_adapter::cmc_plot_colour(i), 12, band);
+    const auto pts = pixels_near(img, reid::opencv::cmc_plot_colour(i), 12, band);
     ASSERT_GT(pts.size(), 50u) << methods[i].method;
     rows.push_back(median_row(pts));
   }
@@ -146,11 +146,11 @@ TEST(PlotCmc, DrawsTheWholeCurveAcrossTheXAxisUpToMaxRank) {
   // A flat curve spans (almost) the full plot width; with max_rank = half its length it still
   // spans the full width, and the image stays the requested size.
   for (int max_rank : {0, 10}) {
-    reid::cv_adapter::PlotSetting s;
+    reid::opencv::PlotSetting s;
     s.max_rank = max_rank;
-    const cv::Mat img = reid::cv_adapter::render_cmc_plot({flat_method("m", 0.5, 20)}, s);
+    const cv::Mat img = reid::opencv::render_cmc_plot({flat_method("m", 0.5, 20)}, s);
     ASSERT_EQ(img.cols, s.width);
-    const auto pts = pixels_near(img, reid::cv_adapter::cmc_plot_colour(0), 12, cv::Rect(0, 0, img.cols / 2, img.rows));
+    const auto pts = pixels_near(img, reid::opencv::cmc_plot_colour(0), 12, cv::Rect(0, 0, img.cols / 2, img.rows));
     ASSERT_FALSE(pts.empty());
     int min_x = img.cols;
     for (const auto& p : pts) min_x = std::min(min_x, p.x);
@@ -165,15 +165,15 @@ TEST(PlotCmc, SurvivesDegenerateCurves) {
   methods[2].cmc.curve[2] = std::numeric_limits<double>::quiet_NaN();
   methods[2].cmc.nauc = std::numeric_limits<double>::quiet_NaN();
   for (int max_rank : {0, 1, 3, 100}) {
-    reid::cv_adapter::PlotSetting s;
+    reid::opencv::PlotSetting s;
     s.max_rank = max_rank;
-    s.width = reid::cv_adapter::PlotSetting::kMinWidth;
-    s.height = reid::cv_adapter::PlotSetting::kMinHeight;
-    const cv::Mat img = reid::cv_adapter::render_cmc_plot(methods, s);
+    s.width = reid::opencv::PlotSetting::kMinWidth;
+    s.height = reid::opencv::PlotSetting::kMinHeight;
+    const cv::Mat img = reid::opencv::render_cmc_plot(methods, s);
     EXPECT_EQ(img.size(), cv::Size(s.width, s.height));
   }
   const std::string path = tmp_path("plot_degenerate.png");
-  reid::cv_adapter::write_cmc_plot(path, {flat_method("one rank", 1.0, 1)});
+  reid::opencv::write_cmc_plot(path, {flat_method("one rank", 1.0, 1)});
   EXPECT_FALSE(cv::imread(path).empty());
   std::filesystem::remove(path);
 }
@@ -190,29 +190,29 @@ void expect_error_naming(const std::string& path, F write) {
 
 TEST(PlotCmc, ThrowsAnErrorNamingThePathOnAnEmptyMethodList) {
   const std::string path = tmp_path("plot_empty.png");
-  expect_error_naming(path, [&] { reid::cv_adapter::write_cmc_plot(path, {}); });
+  expect_error_naming(path, [&] { reid::opencv::write_cmc_plot(path, {}); });
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(PlotCmc, ThrowsAnErrorNamingThePathWhenItCannotWrite) {
   const auto methods = paper_like_methods();
   for (const std::string& path : {tmp_path("no_such_dir_for_plots/cmc.png"), reid::test::tmp_dir().string()})
-    expect_error_naming(path, [&] { reid::cv_adapter::write_cmc_plot(path, methods); });
+    expect_error_naming(path, [&] { reid::opencv::write_cmc_plot(path, methods); });
 }
 
 TEST(PlotCmc, ThrowsAnErrorNamingThePathForATooSmallSize) {
-  reid::cv_adapter::PlotSetting s;
+  reid::opencv::PlotSetting s;
   s.width = 50;
   const std::string path = tmp_path("plot_small.png");
-  expect_error_naming(path, [&] { reid::cv_adapter::write_cmc_plot(path, paper_like_methods(), s); });
+  expect_error_naming(path, [&] { reid::opencv::write_cmc_plot(path, paper_like_methods(), s); });
 }
 
 TEST(PlotCmc, WritesAPaperLikeFigureForInspection) {
   // Kept in the scratch folder (REID_TEST_TMP) so a person can look at it.
   const std::string path = tmp_path("cmc_example.png");
-  reid::cv_adapter::PlotSetting s;
+  reid::opencv::PlotSetting s;
   s.title = "CMC - synthetic gallery of 50 identities";
-  reid::cv_adapter::write_cmc_plot(path, paper_like_methods(), s);
+  reid::opencv::write_cmc_plot(path, paper_like_methods(), s);
   EXPECT_FALSE(cv::imread(path).empty());
 }
 

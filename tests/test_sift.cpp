@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// reid::Sift (local patches) against OpenCV's whole-image SIFT (reid::cv_adapter::OpenCvSift).
+// reid::Sift (local patches) against OpenCV's whole-image SIFT (reid::opencv::OpenCvSift).
 
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ using reid::ImageView;
 using reid::Keypoint;
 using reid::PixelFormat;
 using reid::Sift;
-using reid::cv_adapter::OpenCvSift;
+using reid::opencv::reference::OpenCvSift;
 
 static_assert(reid::is_descriptor_v<Sift>);
 static_assert(reid::is_descriptor_v<OpenCvSift>);
@@ -161,7 +161,7 @@ double norm(const float* a) {
 /// Every keypoint described by both, each row close to OpenCV's, the mean closer still;
 /// prints the statistics (the report quotes them).
 void expect_rows_match_opencv(const cv::Mat& bgr, const std::vector<Keypoint>& kps, const std::string& what) {
-  const ImageView v = *reid::cv_adapter::view_of(bgr);
+  const ImageView v = *reid::opencv::view_of(bgr);
   const Rows ours = describe(Sift{}, v, kps);
   const Rows ref = describe(OpenCvSift{}, v, kps);
   double lo = 1.0, sum = 0.0;
@@ -250,7 +250,7 @@ TEST(SiftMatchesOpenCv, OnTheRealUvaPersonFrame) {
 
 TEST(SiftMatchesOpenCv, WithoutSharingPatchesBetweenOverlappingKeypoints) {
   const cv::Mat img = procedural_image(640, 480, 13);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   // a tight cluster of equal keypoints: shared patches by default
   std::vector<Keypoint> kps;
   for (int i = 0; i < 9; ++i) {
@@ -287,7 +287,7 @@ TEST(SiftMatchesOpenCv, WithOpenCvsSizeEqualsDiameterConvention) {
     k.angle = 60.f * static_cast<float>(i);
     kps.push_back(k);
   }
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   const Rows a = describe(sift, v, kps), b = describe(ref, v, kps);
   for (std::size_t i = 0; i < kps.size(); ++i) {
     ASSERT_TRUE(a.ok[i] && b.ok[i]) << i;
@@ -298,7 +298,7 @@ TEST(SiftMatchesOpenCv, WithOpenCvsSizeEqualsDiameterConvention) {
 
 TEST(SiftMatchesOpenCv, ForPartialWindowsAtTheBorderWhenAskedTo) {
   const cv::Mat img = procedural_image(640, 480, 15);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   Sift sift;
   sift.setting.describe_partial = true;
   OpenCvSift ref;
@@ -332,7 +332,7 @@ TEST(SiftMatchesOpenCv, ForPartialWindowsAtTheBorderWhenAskedTo) {
 TEST(SiftRows, AreRoundedNonNegativeAndScaledTo512LikeOpenCvs) {
   const cv::Mat img = procedural_image(640, 480, 21);
   const auto kps = keypoints_inside(640, 480, 5);
-  const Rows r = describe(Sift{}, *reid::cv_adapter::view_of(img), kps);
+  const Rows r = describe(Sift{}, *reid::opencv::view_of(img), kps);
   for (std::size_t i = 0; i < kps.size(); ++i) {
     ASSERT_EQ(r.ok[i], 1);
     for (int k = 0; k < kDims; ++k) {
@@ -360,13 +360,13 @@ TEST(SiftRows, FollowTheImageWhenItAndTheKeypointTurnCounterClockwise) {
   kt.x = k.y;
   kt.y = static_cast<float>(img.cols - 1) - k.x;
   kt.angle = 90.f;
-  const Rows a = describe(Sift{}, *reid::cv_adapter::view_of(img), {k});
-  const Rows b = describe(Sift{}, *reid::cv_adapter::view_of(turned), {kt});
+  const Rows a = describe(Sift{}, *reid::opencv::view_of(img), {k});
+  const Rows b = describe(Sift{}, *reid::opencv::view_of(turned), {kt});
   ASSERT_TRUE(a.ok[0] && b.ok[0]);
   EXPECT_GE(cosine(a.row(0), b.row(0)), 0.99);
   // and a clockwise angle would not match
   kt.angle = -90.f;
-  const Rows c = describe(Sift{}, *reid::cv_adapter::view_of(turned), {kt});
+  const Rows c = describe(Sift{}, *reid::opencv::view_of(turned), {kt});
   EXPECT_LT(cosine(a.row(0), c.row(0)), 0.9);
 }
 
@@ -387,7 +387,7 @@ TEST(SiftRows, AreTheSameForEveryPixelFormatAndStride) {
   cv::Mat cv_gray;
   cv::cvtColor(bgr, cv_gray, cv::COLOR_BGR2GRAY);
   const Converted gray = convert(bgr, PixelFormat::kGray8);
-  ASSERT_EQ(cv::countNonZero(cv_gray != reid::cv_adapter::mat_of(gray.view)), 0);
+  ASSERT_EQ(cv::countNonZero(cv_gray != reid::opencv::mat_of(gray.view)), 0);
   for (const PixelFormat f :
        {PixelFormat::kGray8, PixelFormat::kRGB8, PixelFormat::kBGR8, PixelFormat::kRGBA8, PixelFormat::kBGRA8}) {
     for (const int pad : {0, 13}) {
@@ -409,7 +409,7 @@ TEST(SiftRows, AreTheSameForEveryPixelFormatAndStride) {
 
 TEST(SiftOk, IsZeroForWindowsAtOrOverTheBorderAndAgreesWithTheReference) {
   const cv::Mat img = procedural_image(640, 480, 31);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   std::vector<Keypoint> kps;
   const float pos[][2] = {{0.f, 240.f},   {639.f, 240.f}, {320.f, 0.f},  {320.f, 479.f}, {-5.f, 240.f},
                           {700.f, 240.f}, {320.f, -1.f},  {320.f, 1e9f}, {20.f, 240.f},  {320.f, 240.f}};
@@ -445,7 +445,7 @@ TEST(SiftOk, IsZeroForWindowsAtOrOverTheBorderAndAgreesWithTheReference) {
 
 TEST(SiftOk, IsZeroForNonFiniteCoordinatesAndBadRadiiWithoutDisturbingTheOthers) {
   const cv::Mat img = procedural_image(640, 480, 32);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   Keypoint good;
   good.x = 300.f;
@@ -488,8 +488,8 @@ TEST(SiftOk, IsZeroForNonFiniteCoordinatesAndBadRadiiWithoutDisturbingTheOthers)
   want[bad] = 0;
   EXPECT_EQ(b.ok, want);
   // and the adapter gives no cv::KeyPoint for them
-  EXPECT_FALSE(reid::cv_adapter::to_cv_keypoint(kps[0], Sift{}));
-  EXPECT_FALSE(reid::cv_adapter::to_cv_keypoint(kps[6], Sift{}));
+  EXPECT_FALSE(reid::opencv::to_cv_keypoint(kps[0], Sift{}));
+  EXPECT_FALSE(reid::opencv::to_cv_keypoint(kps[6], Sift{}));
 }
 
 TEST(SiftOk, IsZeroForAnEmptyOrTinyImageAndNoKeypointsIsFine) {
@@ -516,7 +516,7 @@ TEST(SiftOk, IsZeroForAnEmptyOrTinyImageAndNoKeypointsIsFine) {
 
 TEST(SiftOk, SingleKeypointCallEqualsTheBatchRow) {
   const cv::Mat img = procedural_image(640, 480, 33);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   const auto kps = keypoints_inside(640, 480, 6, 8);
   const Rows batch = describe(Sift{}, v, kps);
   for (std::size_t i = 0; i < kps.size(); ++i) {
@@ -529,7 +529,7 @@ TEST(SiftOk, SingleKeypointCallEqualsTheBatchRow) {
 
 TEST(SiftOk, ConcurrentCallsFromTwoThreadsGiveTheSameRows) {
   const cv::Mat img = procedural_image(640, 480, 34);
-  const ImageView v = *reid::cv_adapter::view_of(img);
+  const ImageView v = *reid::opencv::view_of(img);
   const auto kps = keypoints_inside(640, 480, 7);
   const Sift sift;
   const Rows want = describe(sift, v, kps);
@@ -584,7 +584,7 @@ TEST(SiftScale, CvKeypointCarriesSizeAngleAndPackedOctave) {
   k.y = 50.25f;
   k.radius = 42.f;
   k.angle = 30.f;
-  const auto c = reid::cv_adapter::to_cv_keypoint(k, sift);
+  const auto c = reid::opencv::to_cv_keypoint(k, sift);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->pt.x, 100.5f);
   EXPECT_EQ(c->pt.y, 50.25f);
@@ -593,11 +593,11 @@ TEST(SiftScale, CvKeypointCarriesSizeAngleAndPackedOctave) {
   EXPECT_EQ(c->octave, 1 | (3 << 8));
   EXPECT_EQ(c->class_id, 7);
   k.angle = 0.f;
-  EXPECT_EQ(reid::cv_adapter::to_cv_keypoint(k, sift)->angle, 0.f);
+  EXPECT_EQ(reid::opencv::to_cv_keypoint(k, sift)->angle, 0.f);
   k.angle = -90.f;
-  EXPECT_FLOAT_EQ(reid::cv_adapter::to_cv_keypoint(k, sift)->angle, 90.f);
+  EXPECT_FLOAT_EQ(reid::opencv::to_cv_keypoint(k, sift)->angle, 90.f);
   k.angle = 720.f + 45.f;
-  EXPECT_FLOAT_EQ(reid::cv_adapter::to_cv_keypoint(k, sift)->angle, 315.f);
+  EXPECT_FLOAT_EQ(reid::opencv::to_cv_keypoint(k, sift)->angle, 315.f);
 }
 
 }  // namespace

@@ -2,8 +2,13 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
-// OpenCV adapter: zero-copy conversions between cv::Mat and reid::ImageView.
+// OpenCV adapter: zero-copy conversions between cv::Mat and reid::ImageView, and OpenCV's own
+// colour conversions of a view (the pixel-format switch of the OpenCV side, in one place).
+//
+// Namespace: the OpenCV adapters live in reid::opencv (their folder). reid::cv_adapter is the
+// old name, kept as an alias (see below). OpenCV's own namespace is ::cv.
 
+#include <cstdint>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -11,7 +16,14 @@
 
 #include "reid/core/image_view.hpp"
 
-namespace reid::cv_adapter {
+namespace reid {
+namespace opencv {}
+/// Deprecated: the old name of reid::opencv, kept so that existing code compiles. New code
+/// writes reid::opencv. (No [[deprecated]] attribute: C++17 allows none on a namespace alias.)
+namespace cv_adapter = opencv;
+}  // namespace reid
+
+namespace reid::opencv {
 
 /// A view of an 8-bit cv::Mat (1, 3 or 4 channels; colour is taken as BGR/BGRA, OpenCV's
 /// convention). Empty when the Mat is empty or not 8-bit with 1, 3 or 4 channels.
@@ -34,18 +46,41 @@ namespace reid::cv_adapter {
                  static_cast<std::size_t>(v.stride));
 }
 
-/// An owned BGR (or grey) copy of a view, in the channel order OpenCV functions expect.
-[[nodiscard]] inline cv::Mat bgr_copy(const ImageView& v) {
-  if (v.empty()) return {};
-  cv::Mat m = mat_of(v);
-  cv::Mat out;
-  switch (v.format) {
-    case PixelFormat::kRGB8: cv::cvtColor(m, out, cv::COLOR_RGB2BGR); break;
-    case PixelFormat::kRGBA8: cv::cvtColor(m, out, cv::COLOR_RGBA2BGR); break;
-    case PixelFormat::kBGRA8: cv::cvtColor(m, out, cv::COLOR_BGRA2BGR); break;
-    default: out = m.clone(); break;
+/// The cv::cvtColor codes that turn a pixel format into grey and into the BGR order OpenCV
+/// expects (-1: no conversion; grey stays grey for to_bgr).
+struct CvColourCodes {
+  int to_gray = -1, to_bgr = -1;
+};
+[[nodiscard]] constexpr CvColourCodes cv_colour_codes(PixelFormat f) noexcept {
+  switch (f) {
+    case PixelFormat::kGray8: return {-1, -1};
+    case PixelFormat::kRGB8: return {cv::COLOR_RGB2GRAY, cv::COLOR_RGB2BGR};
+    case PixelFormat::kBGR8: return {cv::COLOR_BGR2GRAY, -1};
+    case PixelFormat::kRGBA8: return {cv::COLOR_RGBA2GRAY, cv::COLOR_RGBA2BGR};
+    case PixelFormat::kBGRA8: return {cv::COLOR_BGRA2GRAY, cv::COLOR_BGRA2BGR};
   }
+  return {};
+}
+
+/// OpenCV's grey image of `m`, whose pixels have format `f` (cv::cvtColor's fixed-point
+/// weights, which reid::gray_from_rgb reproduces): a header of `m` itself for grey input,
+/// else written to `out` (reused when it has the size already) and returned.
+inline cv::Mat cv_gray(const cv::Mat& m, PixelFormat f, cv::Mat& out) {
+  const int code = cv_colour_codes(f).to_gray;
+  if (code < 0) return m;
+  cv::cvtColor(m, out, code);
   return out;
 }
 
-}  // namespace reid::cv_adapter
+/// An owned BGR (or grey) copy of a view, in the channel order OpenCV functions expect.
+[[nodiscard]] inline cv::Mat bgr_copy(const ImageView& v) {
+  if (v.empty()) return {};
+  const cv::Mat m = mat_of(v);
+  const int code = cv_colour_codes(v.format).to_bgr;
+  if (code < 0) return m.clone();
+  cv::Mat out;
+  cv::cvtColor(m, out, code);
+  return out;
+}
+
+}  // namespace reid::opencv

@@ -6,7 +6,8 @@
 //
 // `Orb` computes each joint's row from a local patch around the joint. Its cost grows with the
 // number of joints and their radii, not with the image area. Its rows are bit-identical to
-// OpenCV's whole-image `cv::ORB::compute` on the same keypoints (`OpenCvOrb`, the reference).
+// OpenCV's whole-image `cv::ORB::compute` on the same keypoints (`OpenCvOrb`, the reference,
+// in reid/opencv/reference/orb.hpp; this header still includes it for existing code).
 // How that works:
 //   OpenCV 4.x ORB with provided keypoints builds a pyramid of levels 0..max(octave). Level l
 //   is level l-1 resized with INTER_LINEAR_EXACT to round(W / s^l) x round(H / s^l), where
@@ -14,10 +15,11 @@
 //   Gaussian, sigma 2). A keypoint at octave L is sampled at pixel round(pt / s^L) of level L,
 //   with the BRIEF pattern turned by the keypoint's angle (size is ignored).
 //   `Orb` builds only the 51x51 window of level L around that pixel. It rebuilds the window
-//   level by level from a full-resolution crop, using INTER_LINEAR_EXACT's documented
+//   level by level from a full-resolution grey crop (reid's shared grey rows, OpenCV's
+//   weights), using INTER_LINEAR_EXACT's documented
 //   fixed-point rule (OpenCV's bit-exactness test states the rule; OpenCV's coefficients are
 //   computed from the whole-level sizes). So every window pixel equals the whole-image pyramid
-//   pixel. Then OpenCV's own ORB is run once on a vertical stack of all the windows, with each
+//   pixel (the port: reid/opencv/detail/linear_exact_resize.hpp). Then OpenCV's own ORB is run once on a vertical stack of all the windows, with each
 //   keypoint at octave 0 in the middle of its window. That runs OpenCV's blur and sampling code.
 //   A window is 2 * (22 + 3) + 1 pixels wide: 22 covers the turned 31x31 pattern, 3 covers the
 //   7x7 blur. So no pixel from outside a window, or from a neighbouring window, reaches a sample.
@@ -27,21 +29,29 @@
 // scale:
 //   L(r) = clamp(round(log(r / patch_radius_px) / log(s)), 0, max_level).
 // Radii below patch_radius_px are described at level 0, where the patch is larger than asked.
+//
+// Allocations: every buffer of ours is per thread and reused (grown, never shrunk), so after
+// warm-up the calls allocate only inside cv::ORB::compute (its pyramid, keypoint layers and
+// sampling pattern; counted in tests/test_alloc_descriptors.cpp).
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
-#include <opencv2/imgproc.hpp>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "reid/core/image_view.hpp"
+#include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/keypoints/keypoint.hpp"
 #include "reid/opencv/convert.hpp"
+#include "reid/opencv/detail/linear_exact_resize.hpp"
 
-namespace reid::cv_adapter {
+namespace reid::opencv {
 namespace detail {
 
 /// Radius in pixels that the turned BRIEF pattern reaches: ceil(15 * sqrt(2)), which is
@@ -53,125 +63,6 @@ inline constexpr int kOrbBlurMargin = 3;
 inline constexpr int kOrbHalf = kOrbReach + kOrbBlurMargin;
 inline constexpr int kOrbWindow = 2 * kOrbHalf + 1;
 
-/// Grey copy (or a grey view, for grey input) of `m`, which holds pixels of format `f`.
-/// Uses OpenCV's fixed-point colour-to-grey conversion, which works pixel by pixel, so a
-/// crop converts to the same values as the whole image.
-inline cv::Mat to_gray(const cv::Mat& m, PixelFormat f) {
-  cv::Mat g;
-  switch (f) {
-    case PixelFormat::kGray8:
-      return m;
-    case PixelFormat::kBGR8:
-      cv::cvtColor(m, g, cv::COLOR_BGR2GRAY);
-      break;
-    case PixelFormat::kRGB8:
-      cv::cvtColor(m, g, cv::COLOR_RGB2GRAY);
-      break;
-    case PixelFormat::kBGRA8:
-      cv::cvtColor(m, g, cv::COLOR_BGRA2GRAY);
-      break;
-    case PixelFormat::kRGBA8:
-      cv::cvtColor(m, g, cv::COLOR_RGBA2GRAY);
-      break;
-  }
-  return g;
-}
-
-/// One output pixel's two taps and their 8-bit fixed-point weights (c0 + c1 == 256), for
-/// a 1-D INTER_LINEAR_EXACT resize from `src_size` to `dst_size` pixels.
-struct LinearTap {
-  int i0 = 0, i1 = 0;
-  int c0 = 256, c1 = 0;
-};
-
-/// The INTER_LINEAR_EXACT rule for output pixel x: f = (src/dst) * (x + 0.5) - 0.5 in double,
-/// tap floor(f) and the next one, weight round-half-even((f - floor f) * 256), and taps clamped
-/// to the source. The product goes through a volatile so that no FMA contraction changes its
-/// rounding.
-[[nodiscard]] inline LinearTap linear_tap(double scale, int x, int src_size) noexcept {
-  volatile double prod = scale * (static_cast<double>(x) + 0.5);
-  const double f = prod - 0.5;
-  const double fl = std::floor(f);
-  const int i = static_cast<int>(fl);
-  LinearTap t;
-  if (i < 0 || src_size < 2) return t;  // i0 = i1 = 0, weight 256 on one tap
-  if (i >= src_size - 1) {
-    t.i0 = t.i1 = src_size - 1;
-    return t;
-  }
-  t.i0 = i;
-  t.i1 = i + 1;
-  t.c1 = static_cast<int>(std::nearbyint((f - fl) * 256.0));
-  t.c0 = 256 - t.c1;
-  return t;
-}
-
-/// A rectangle of one pyramid level (x0, y0: position of pixel 0 in whole-level coordinates).
-struct LevelWindow {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-  std::vector<std::uint8_t> px;  ///< w * h, row-major
-};
-
-/// The source interval [lo, hi] that output interval [a, b] reads along one axis.
-inline void source_span(int a, int b, int src_size, int dst_size, int& lo, int& hi) noexcept {
-  const double scale = 1.0 / (static_cast<double>(dst_size) / static_cast<double>(src_size));
-  const LinearTap ta = linear_tap(scale, a, src_size);
-  const LinearTap tb = linear_tap(scale, b, src_size);
-  lo = std::min(ta.i0, ta.i1);
-  hi = std::max(tb.i0, tb.i1);
-}
-
-/// Output window [dx0, dx0 + dw) x [dy0, dy0 + dh) of the resize from a level of size
-/// (sw, sh) to a level of size (dw_full, dh_full), read from `src`. `src` must cover the
-/// source span of the output window. The rule is INTER_LINEAR_EXACT, 8-bit:
-///   dst = (p00 c0 d0 + p01 c1 d0 + p10 c0 d1 + p11 c1 d1 + 2^15) >> 16,
-/// which is exact integer arithmetic, so the pass order is free. The vertical pass goes first
-/// because it fits in 16 bits (p0 d0 + p1 d1 <= 255 * 256) and vectorises. The horizontal
-/// pass, which gathers, then touches only the output pixels.
-inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, int dh_full, int dx0, int dy0, int dw,
-                          int dh, LevelWindow& dst) {
-  const double sx = 1.0 / (static_cast<double>(dw_full) / static_cast<double>(sw));
-  const double sy = 1.0 / (static_cast<double>(dh_full) / static_cast<double>(sh));
-  thread_local std::vector<LinearTap> tx, ty;
-  thread_local std::vector<std::uint16_t> vbuf;
-  tx.resize(static_cast<std::size_t>(dw));
-  ty.resize(static_cast<std::size_t>(dh));
-  for (int x = 0; x < dw; ++x) {
-    LinearTap t = linear_tap(sx, dx0 + x, sw);
-    t.i0 -= src.x0;
-    t.i1 -= src.x0;
-    tx[static_cast<std::size_t>(x)] = t;
-  }
-  for (int y = 0; y < dh; ++y) ty[static_cast<std::size_t>(y)] = linear_tap(sy, dy0 + y, sh);
-  const int c_lo = std::min(tx.front().i0, tx.front().i1), c_hi = std::max(tx.back().i0, tx.back().i1);
-  const int cols = c_hi - c_lo + 1;
-  const auto ucols = static_cast<std::size_t>(cols);
-  vbuf.resize(ucols);
-  dst.x0 = dx0;
-  dst.y0 = dy0;
-  dst.w = dw;
-  dst.h = dh;
-  dst.px.resize(static_cast<std::size_t>(dw) * static_cast<std::size_t>(dh));
-  const auto uw = static_cast<std::size_t>(src.w);
-  for (int y = 0; y < dh; ++y) {
-    const LinearTap& t = ty[static_cast<std::size_t>(y)];
-    const std::uint8_t* a =
-        src.px.data() + static_cast<std::size_t>(t.i0 - src.y0) * uw + static_cast<std::size_t>(c_lo);
-    const std::uint8_t* b =
-        src.px.data() + static_cast<std::size_t>(t.i1 - src.y0) * uw + static_cast<std::size_t>(c_lo);
-    const auto d0 = static_cast<std::uint16_t>(t.c0), d1 = static_cast<std::uint16_t>(t.c1);
-    std::uint16_t* v = vbuf.data();
-    for (std::size_t x = 0; x < ucols; ++x) v[x] = static_cast<std::uint16_t>(a[x] * d0 + b[x] * d1);
-    std::uint8_t* o = dst.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(dw);
-    for (int x = 0; x < dw; ++x) {
-      const LinearTap& h = tx[static_cast<std::size_t>(x)];
-      const std::uint32_t s = static_cast<std::uint32_t>(v[h.i0 - c_lo]) * static_cast<std::uint32_t>(h.c0) +
-                              static_cast<std::uint32_t>(v[h.i1 - c_lo]) * static_cast<std::uint32_t>(h.c1);
-      o[x] = static_cast<std::uint8_t>(std::min<std::uint32_t>((s + (1u << 15)) >> 16, 255u));
-    }
-  }
-}
-
 /// The ORB object run on the window stack: octave 0 only, so scaleFactor and nlevels do
 /// not matter. edgeThreshold = kOrbReach keeps the window centres (at kOrbHalf) inside
 /// OpenCV's border filter. One object per thread, because cv::ORB::compute is not const.
@@ -180,11 +71,38 @@ inline cv::ORB& window_orb() {
   return *orb;
 }
 
+/// Per-thread buffers of Orb::compute: grown to the largest batch seen, never shrunk.
+struct OrbScratch {
+  struct Job {
+    std::size_t kp;
+    int level, cx, cy;
+  };
+  struct Box {  // a group's level-L box, inclusive
+    int level, x0, y0, x1, y1;
+    [[nodiscard]] long area() const noexcept {
+      return static_cast<long>(x1 - x0 + 1) * static_cast<long>(y1 - y0 + 1);
+    }
+  };
+  std::vector<cv::Size> level_size;
+  std::vector<Job> jobs;
+  std::vector<Box> box;     ///< per job; the group's box at its leader
+  std::vector<int> group;   ///< leader (job index) of each job's group
+  std::vector<int> lo_x, hi_x, lo_y, hi_y;
+  LevelWindow win[2];
+  cv::Mat stack_rows;       ///< the window stack; only its first rows are used
+  cv::Mat desc;
+  std::vector<cv::KeyPoint> cv_kps;
+};
+inline OrbScratch& orb_scratch() {
+  thread_local OrbScratch s;
+  return s;
+}
+
 }  // namespace detail
 
 /// ORB descriptor policy: 256-bit binary rows (32 bytes, Hamming distance), one per joint,
 /// computed on a local patch around each joint (see the file comment). Rows equal OpenCV's
-/// whole-image `cv::ORB::compute` on `to_cv_keypoint(kp, *this)` (checked in tests/test_orb.cpp).
+/// whole-image `cv::ORB::compute` on `*to_cv_keypoint(kp, *this)` (checked in tests/test_orb.cpp).
 ///
 /// A keypoint is described (ok = 1) when it is usable, its position, radius and angle are
 /// finite, radius > 0, and its 51x51 window at level L lies inside level L of the image. So a
@@ -193,12 +111,13 @@ inline cv::ORB& window_orb() {
 /// throws, prints or aborts.
 /// Keypoint.angle is counter-clockwise in degrees (0 = upright person). OpenCV's angle runs
 /// clockwise in image coordinates, so the policy hands OpenCV -angle.
-/// compute() is const and thread-safe: each thread uses its own cv::ORB object.
+/// Thread safety: const member functions are safe to call concurrently (each thread uses its
+/// own cv::ORB object and buffers); changing `setting` needs exclusive access.
 class Orb {
  public:
   using value_type = std::uint8_t;
   static constexpr int dims = 32;
-  static constexpr const char* kName = "orb";
+  static constexpr std::string_view kName = "orb";
 
   struct Setting {
     float scale_factor = 1.2f;      ///< s: ratio between pyramid levels (OpenCV's default); used in (1, 1.9]
@@ -232,6 +151,13 @@ class Orb {
            std::isfinite(setting.patch_radius_px) && setting.max_level >= 0;
   }
 
+  /// True when `k` can be described in some image: usable, finite position, radius and
+  /// angle, radius > 0. (Whether its window fits is a question of the image.)
+  [[nodiscard]] static bool valid_keypoint(const Keypoint& k) noexcept {
+    return k.usable() && std::isfinite(k.x) && std::isfinite(k.y) && std::isfinite(k.radius) && k.radius > 0.f &&
+           std::isfinite(k.angle);
+  }
+
   /// Rows of all keypoints: row i at rows + 32 i, ok[i] = 1 when described (else a zero row).
   void compute(const ImageView& image, const std::vector<Keypoint>& kps, std::uint8_t* rows,
                std::uint8_t* ok) const noexcept {
@@ -248,38 +174,40 @@ class Orb {
     }
   }
 
- private:
-  [[nodiscard]] static bool describable(const Keypoint& k) noexcept {
-    return k.usable() && std::isfinite(k.x) && std::isfinite(k.y) && std::isfinite(k.radius) && k.radius > 0.f &&
-           std::isfinite(k.angle);
+  /// OpenCV's angle (clockwise degrees in [0, 360)) for a reid angle (counter-clockwise).
+  [[nodiscard]] static float opencv_angle(float reid_angle) noexcept {
+    float a = std::fmod(-reid_angle, 360.f);
+    if (a < 0.f) a += 360.f;
+    if (a == 0.f || a >= 360.f) a = 0.f;
+    return a;
   }
 
+ private:
   void compute_impl(const ImageView& image, const std::vector<Keypoint>& kps, std::uint8_t* rows,
                     std::uint8_t* ok) const {
     using detail::kOrbHalf;
     using detail::kOrbWindow;
+    using Job = detail::OrbScratch::Job;
+    using Box = detail::OrbScratch::Box;
+    detail::OrbScratch& s = detail::orb_scratch();
     const std::size_t n = kps.size();
     // Whole-level sizes, as OpenCV derives them: round(W / s^l) in float.
-    std::vector<cv::Size> level_size;
+    s.level_size.clear();
     auto size_of = [&](int l) {
-      while (static_cast<int>(level_size.size()) <= l) {
-        const float s = layer_scale(static_cast<int>(level_size.size()));
-        level_size.emplace_back(static_cast<int>(std::lrintf(static_cast<float>(image.width) / s)),
-                                static_cast<int>(std::lrintf(static_cast<float>(image.height) / s)));
+      while (static_cast<int>(s.level_size.size()) <= l) {
+        const float f = layer_scale(static_cast<int>(s.level_size.size()));
+        s.level_size.emplace_back(static_cast<int>(std::lrintf(static_cast<float>(image.width) / f)),
+                                  static_cast<int>(std::lrintf(static_cast<float>(image.height) / f)));
       }
-      return level_size[static_cast<std::size_t>(l)];
+      return s.level_size[static_cast<std::size_t>(l)];
     };
 
     // 1. The describable keypoints, their level and level-L centre.
-    struct Job {
-      std::size_t kp;
-      int level, cx, cy;
-    };
-    std::vector<Job> jobs;
-    jobs.reserve(n);
+    std::vector<Job>& jobs = s.jobs;
+    jobs.clear();
     for (std::size_t i = 0; i < n; ++i) {
       const Keypoint& k = kps[i];
-      if (!describable(k)) continue;
+      if (!valid_keypoint(k)) continue;
       const int L = level_for(k.radius);
       const cv::Size top = size_of(L);
       // Level-L centre exactly as ORB picks it: round(pt * (1 / s^L)) in float.
@@ -291,182 +219,128 @@ class Orb {
       jobs.push_back({i, L, cx, cy});
     }
     if (jobs.empty()) return;
+    const std::size_t nj = jobs.size();
 
     // 2. Joints of one level whose windows overlap share one pyramid window: merge two groups
     //    when their bounding box is no larger than the two boxes apart (neighbouring joints
-    //    such as hand and wrist). Window pixels do not depend on the window's extent.
-    struct Group {
-      int level, x0, y0, x1, y1;  // level-L box, inclusive
-      std::vector<std::size_t> jobs;
-      [[nodiscard]] long area() const { return static_cast<long>(x1 - x0 + 1) * static_cast<long>(y1 - y0 + 1); }
-    };
-    std::vector<Group> groups;
-    for (std::size_t j = 0; j < jobs.size(); ++j) {
+    //    such as hand and wrist). Window pixels do not depend on the window's extent, so the
+    //    grouping changes the cost only, never a row.
+    std::vector<Box>& box = s.box;
+    std::vector<int>& group = s.group;
+    box.resize(nj);
+    group.resize(nj);
+    for (std::size_t j = 0; j < nj; ++j) {
       const Job& b = jobs[j];
-      groups.push_back({b.level, b.cx - kOrbHalf, b.cy - kOrbHalf, b.cx + kOrbHalf, b.cy + kOrbHalf, {j}});
+      box[j] = {b.level, b.cx - kOrbHalf, b.cy - kOrbHalf, b.cx + kOrbHalf, b.cy + kOrbHalf};
+      group[j] = static_cast<int>(j);
     }
-    for (bool merged = groups.size() <= 256; merged;) {
+    for (bool merged = nj <= 256; merged;) {  // cubic in the worst case; joints are few
       merged = false;
-      for (std::size_t a = 0; a < groups.size() && !merged; ++a)
-        for (std::size_t b = a + 1; b < groups.size() && !merged; ++b) {
-          if (groups[a].level != groups[b].level) continue;
-          Group u = groups[a];
-          u.x0 = std::min(u.x0, groups[b].x0);
-          u.y0 = std::min(u.y0, groups[b].y0);
-          u.x1 = std::max(u.x1, groups[b].x1);
-          u.y1 = std::max(u.y1, groups[b].y1);
-          if (u.area() > groups[a].area() + groups[b].area()) continue;
-          u.jobs.insert(u.jobs.end(), groups[b].jobs.begin(), groups[b].jobs.end());
-          groups[a] = std::move(u);
-          groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
+      for (std::size_t a = 0; a < nj && !merged; ++a) {
+        if (group[a] != static_cast<int>(a)) continue;
+        for (std::size_t b = a + 1; b < nj && !merged; ++b) {
+          if (group[b] != static_cast<int>(b) || box[a].level != box[b].level) continue;
+          Box u = box[a];
+          u.x0 = std::min(u.x0, box[b].x0);
+          u.y0 = std::min(u.y0, box[b].y0);
+          u.x1 = std::max(u.x1, box[b].x1);
+          u.y1 = std::max(u.y1, box[b].y1);
+          if (u.area() > box[a].area() + box[b].area()) continue;
+          box[a] = u;
+          for (std::size_t c = 0; c < nj; ++c)
+            if (group[c] == static_cast<int>(b)) group[c] = static_cast<int>(a);
           merged = true;
         }
+      }
     }
 
     // 3. Each group's window, level by level from a grey full-resolution crop; then each
-    //    member's 51x51 window into the stack that OpenCV's ORB will describe.
-    cv::Mat stack(static_cast<int>(jobs.size()) * kOrbWindow, kOrbWindow, CV_8UC1);
-    std::vector<cv::KeyPoint> cv_kps(jobs.size());
-    const cv::Mat full = mat_of(image);
-    std::vector<detail::LevelWindow> win(2);
-    std::vector<int> lo_x, hi_x, lo_y, hi_y;
-    for (const Group& g : groups) {
-      const int L = g.level;
+    //    member's 51x51 window into the stack that OpenCV's ORB will describe. The stack is a
+    //    header over the first rows of a per-thread buffer, so it is allocated only when a
+    //    batch is larger than any before.
+    const int stack_height = static_cast<int>(nj) * kOrbWindow;
+    if (s.stack_rows.rows < stack_height || s.stack_rows.cols != kOrbWindow || s.stack_rows.type() != CV_8UC1)
+      s.stack_rows.create(stack_height, kOrbWindow, CV_8UC1);
+    const cv::Mat stack = s.stack_rows.rowRange(0, stack_height);
+    s.cv_kps.resize(nj);
+    for (std::size_t g = 0; g < nj; ++g) {
+      if (group[g] != static_cast<int>(g)) continue;
+      const Box& gb = box[g];
+      const int L = gb.level;
       const auto uL = static_cast<std::size_t>(L);
-      lo_x.assign(uL + 1, 0);
-      hi_x = lo_x;
-      lo_y = lo_x;
-      hi_y = lo_x;
-      lo_x[uL] = g.x0;
-      hi_x[uL] = g.x1;
-      lo_y[uL] = g.y0;
-      hi_y[uL] = g.y1;
+      for (std::vector<int>* v : {&s.lo_x, &s.hi_x, &s.lo_y, &s.hi_y}) v->assign(uL + 1, 0);
+      s.lo_x[uL] = gb.x0;
+      s.hi_x[uL] = gb.x1;
+      s.lo_y[uL] = gb.y0;
+      s.hi_y[uL] = gb.y1;
       for (int l = L; l > 0; --l) {
         const auto u = static_cast<std::size_t>(l);
-        const cv::Size d = size_of(l), s = size_of(l - 1);
-        detail::source_span(lo_x[u], hi_x[u], s.width, d.width, lo_x[u - 1], hi_x[u - 1]);
-        detail::source_span(lo_y[u], hi_y[u], s.height, d.height, lo_y[u - 1], hi_y[u - 1]);
+        const cv::Size d = size_of(l), src = size_of(l - 1);
+        detail::source_span(s.lo_x[u], s.hi_x[u], src.width, d.width, s.lo_x[u - 1], s.hi_x[u - 1]);
+        detail::source_span(s.lo_y[u], s.hi_y[u], src.height, d.height, s.lo_y[u - 1], s.hi_y[u - 1]);
       }
-      const cv::Rect crop(lo_x[0], lo_y[0], hi_x[0] - lo_x[0] + 1, hi_y[0] - lo_y[0] + 1);
-      const cv::Mat grey = detail::to_gray(full(crop), image.format);
-      detail::LevelWindow& w0 = win[0];
-      w0.x0 = crop.x;
-      w0.y0 = crop.y;
-      w0.w = crop.width;
-      w0.h = crop.height;
-      w0.px.resize(static_cast<std::size_t>(crop.width) * static_cast<std::size_t>(crop.height));
-      for (int y = 0; y < crop.height; ++y)
-        std::memcpy(w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(crop.width), grey.ptr(y),
-                    static_cast<std::size_t>(crop.width));
+      // Level 0: the grey crop (inside the image: the level-L box is inside level L, and the
+      // taps of INTER_LINEAR_EXACT are clamped to each level).
+      detail::LevelWindow& w0 = s.win[0];
+      w0.x0 = s.lo_x[0];
+      w0.y0 = s.lo_y[0];
+      w0.w = s.hi_x[0] - s.lo_x[0] + 1;
+      w0.h = s.hi_y[0] - s.lo_y[0] + 1;
+      const std::size_t crop = static_cast<std::size_t>(w0.w) * static_cast<std::size_t>(w0.h);
+      if (w0.px.size() < crop) w0.px.resize(crop);
+      for (int y = 0; y < w0.h; ++y)
+        reid::detail::load_grey_row(image, w0.y0 + y, w0.x0, w0.w,
+                                    w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w0.w),
+                                    reid::detail::Border::kReplicate);
       // Levels 1..L, each from the previous one, as OpenCV's pyramid does.
       int cur = 0;
       for (int l = 1; l <= L; ++l) {
         const auto u = static_cast<std::size_t>(l);
-        const cv::Size d = size_of(l), s = size_of(l - 1);
-        detail::resize_window(win[static_cast<std::size_t>(cur)], s.width, s.height, d.width, d.height, lo_x[u],
-                              lo_y[u], hi_x[u] - lo_x[u] + 1, hi_y[u] - lo_y[u] + 1,
-                              win[static_cast<std::size_t>(1 - cur)]);
+        const cv::Size d = size_of(l), src = size_of(l - 1);
+        detail::resize_window(s.win[cur], src.width, src.height, d.width, d.height, s.lo_x[u], s.lo_y[u],
+                              s.hi_x[u] - s.lo_x[u] + 1, s.hi_y[u] - s.lo_y[u] + 1, s.win[1 - cur]);
         cur = 1 - cur;
       }
-      const detail::LevelWindow& top = win[static_cast<std::size_t>(cur)];
-      for (const std::size_t j : g.jobs) {
+      const detail::LevelWindow& top = s.win[cur];
+      for (std::size_t j = 0; j < nj; ++j) {
+        if (group[j] != static_cast<int>(g)) continue;
         const Job& b = jobs[j];
         const int slot = static_cast<int>(j);
         for (int y = 0; y < kOrbWindow; ++y) {
           const std::size_t at =
               static_cast<std::size_t>(b.cy - kOrbHalf + y - top.y0) * static_cast<std::size_t>(top.w) +
               static_cast<std::size_t>(b.cx - kOrbHalf - top.x0);
-          std::memcpy(stack.ptr(slot * kOrbWindow + y), top.px.data() + at, static_cast<std::size_t>(kOrbWindow));
+          std::memcpy(s.stack_rows.ptr(slot * kOrbWindow + y), top.px.data() + at, static_cast<std::size_t>(kOrbWindow));
         }
         const Keypoint& k = kps[b.kp];
-        cv_kps[j] = cv::KeyPoint(static_cast<float>(kOrbHalf), static_cast<float>(slot * kOrbWindow + kOrbHalf),
-                                 31.f * layer_scale(L), opencv_angle(k.angle), 0.f, 0, static_cast<int>(b.kp));
+        s.cv_kps[j] = cv::KeyPoint(static_cast<float>(kOrbHalf), static_cast<float>(slot * kOrbWindow + kOrbHalf),
+                                   31.f * layer_scale(L), opencv_angle(k.angle), 0.f, 0, static_cast<int>(b.kp));
       }
     }
 
     // 4. OpenCV's ORB on the stack: its blur and its sampling, at octave 0.
-    cv::Mat desc;
-    detail::window_orb().compute(stack, cv_kps, desc);
-    for (std::size_t r = 0; r < cv_kps.size(); ++r) {
-      const int i = cv_kps[r].class_id;
-      if (i < 0 || static_cast<std::size_t>(i) >= n || desc.cols != dims) continue;
-      std::memcpy(rows + static_cast<std::size_t>(i) * dims, desc.ptr(static_cast<int>(r)), dims);
+    detail::window_orb().compute(stack, s.cv_kps, s.desc);
+    for (std::size_t r = 0; r < s.cv_kps.size(); ++r) {
+      const int i = s.cv_kps[r].class_id;
+      if (i < 0 || static_cast<std::size_t>(i) >= n || s.desc.cols != dims) continue;
+      std::memcpy(rows + static_cast<std::size_t>(i) * dims, s.desc.ptr(static_cast<int>(r)), dims);
       ok[i] = 1;
     }
-  }
-
- public:
-  /// OpenCV's angle (clockwise degrees in [0, 360)) for a reid angle (counter-clockwise).
-  [[nodiscard]] static float opencv_angle(float reid_angle) noexcept {
-    float a = std::fmod(-reid_angle, 360.f);
-    if (a < 0.f) a += 360.f;
-    if (a == 0.f || a >= 360.f) a = 0.f;
-    return a;
   }
 };
 
 /// The cv::KeyPoint that OpenCV's whole-image ORB needs to compute the same row as `orb` for
 /// `k`: pt = (x, y), octave = L(radius), size = 31 s^L (as ORB's detector sets it),
-/// angle = -k.angle (clockwise), class_id = -1.
-[[nodiscard]] inline cv::KeyPoint to_cv_keypoint(const Keypoint& k, const Orb& orb) {
+/// angle = -k.angle (clockwise), class_id = -1. Empty when `k` cannot be described in any
+/// image (Orb::valid_keypoint) or the setting is invalid: the same convention as the SIFT
+/// overload in reid/opencv/sift.hpp.
+[[nodiscard]] inline std::optional<cv::KeyPoint> to_cv_keypoint(const Keypoint& k, const Orb& orb) {
+  if (!Orb::valid_keypoint(k) || !orb.valid_setting()) return std::nullopt;
   const int L = orb.level_for(k.radius);
   return cv::KeyPoint(k.x, k.y, 31.f * orb.layer_scale(L), Orb::opencv_angle(k.angle), 0.f, L, -1);
 }
 
-/// Reference policy: OpenCV's cv::ORB::compute on the whole (grey) image, every keypoint
-/// mapped with to_cv_keypoint(). Used by the tests (oracle) and the benchmarks (baseline).
-/// Its cost grows with the image area. ok[i] = 0 when the keypoint is invalid (NaN, bad
-/// radius or angle, unusable) or OpenCV drops it (closer than `edge_threshold` pixels to the
-/// border).
-struct OpenCvOrb {
-  using value_type = std::uint8_t;
-  static constexpr int dims = 32;
-  static constexpr const char* kName = "opencv_orb";
+}  // namespace reid::opencv
 
-  struct Setting {
-    Orb::Setting orb;         ///< the radius-to-level mapping shared with Orb
-    int edge_threshold = 31;  ///< OpenCV's border filter (its default)
-  };
-  Setting setting;
-
-  void compute(const ImageView& image, const std::vector<Keypoint>& kps, std::uint8_t* rows,
-               std::uint8_t* ok) const noexcept {
-    const std::size_t n = kps.size();
-    if (n == 0 || rows == nullptr || ok == nullptr) return;
-    std::fill_n(rows, n * static_cast<std::size_t>(dims), std::uint8_t{0});
-    std::fill_n(ok, n, std::uint8_t{0});
-    const Orb orb(setting.orb);
-    if (image.empty() || !orb.valid_setting()) return;
-    try {
-      std::vector<cv::KeyPoint> cv_kps;
-      int top = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Keypoint& k = kps[i];
-        if (!k.usable() || !std::isfinite(k.x) || !std::isfinite(k.y) || !std::isfinite(k.radius) ||
-            !(k.radius > 0.f) || !std::isfinite(k.angle))
-          continue;
-        cv::KeyPoint c = to_cv_keypoint(k, orb);
-        c.class_id = static_cast<int>(i);
-        top = std::max(top, c.octave);
-        cv_kps.push_back(c);
-      }
-      if (cv_kps.empty()) return;
-      const cv::Mat gray = detail::to_gray(mat_of(image), image.format);
-      auto cv_orb = cv::ORB::create(500, setting.orb.scale_factor, top + 1, setting.edge_threshold, 0, 2,
-                                    cv::ORB::HARRIS_SCORE, 31, 20);
-      cv::Mat desc;
-      cv_orb->compute(gray, cv_kps, desc);
-      for (std::size_t r = 0; r < cv_kps.size(); ++r) {
-        const int i = cv_kps[r].class_id;
-        if (i < 0 || static_cast<std::size_t>(i) >= n || desc.cols != dims) continue;
-        std::memcpy(rows + static_cast<std::size_t>(i) * dims, desc.ptr(static_cast<int>(r)), dims);
-        ok[i] = 1;
-      }
-    } catch (...) {
-      std::fill_n(rows, n * static_cast<std::size_t>(dims), std::uint8_t{0});
-      std::fill_n(ok, n, std::uint8_t{0});
-    }
-  }
-};
-
-}  // namespace reid::cv_adapter
+// The reference oracle used to live here; existing code includes this header for it.
+#include "reid/opencv/reference/orb.hpp"

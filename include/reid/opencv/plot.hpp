@@ -19,10 +19,12 @@
 #include "reid/core/assert.hpp"
 #include "reid/core/error.hpp"
 #include "reid/eval/cmc.hpp"
+#include "reid/opencv/convert.hpp"  // reid::opencv, and the cv_adapter alias
 
-namespace reid::cv_adapter {
+namespace reid::opencv {
 
-/// Layout of the CMC figure.
+/// Layout of the CMC figure. Plain data; the plot functions share no state, so they are safe
+/// to call concurrently (on different output files).
 struct PlotSetting {
   int width = 800, height = 600;  ///< image size in pixels (at least kMinWidth x kMinHeight)
   std::string title = "CMC";
@@ -39,9 +41,9 @@ struct PlotSetting {
   return kPalette[i % kPalette.size()];
 }
 
-}  // namespace reid::cv_adapter
+}  // namespace reid::opencv
 
-namespace reid::detail {
+namespace reid::opencv::detail {
 
 /// `v` with `decimals` fixed decimals, independent of the C locale.
 inline std::string plot_fixed(double v, int decimals) {
@@ -94,9 +96,9 @@ inline void plot_marker(cv::Mat& img, cv::Point p, int shape, int size, const cv
   }
 }
 
-}  // namespace reid::detail
+}  // namespace reid::opencv::detail
 
-namespace reid::cv_adapter {
+namespace reid::opencv {
 
 /// Renders the CMC figure of `methods` into a BGR image of `s.width` x `s.height`: a framed
 /// plot area with grid, ticks and tick labels (rank on x from 1 to the last rank, recognition
@@ -159,7 +161,7 @@ namespace reid::cv_adapter {
     cv::putText(img, t, {left - tick_len - px(4) - ts.width, y + ts.height / 2}, font, tick_scale, black, text_thick,
                 cv::LINE_AA);
   }
-  const int step = ::reid::detail::plot_rank_step(last_rank, 11);
+  const int step = ::reid::opencv::detail::plot_rank_step(last_rank, 11);
   std::vector<int> x_ticks = {1};
   for (int k = step; k <= last_rank; k += step)
     if (k > 1) x_ticks.push_back(k);
@@ -216,7 +218,7 @@ namespace reid::cv_adapter {
       const double v = std::clamp(curve[k], 0.0, 1.0) * 100.0;
       const cv::Point p(x_of(static_cast<double>(k + 1)), y_of(v));
       run.push_back(p);
-      if (markers || n == 1) ::reid::detail::plot_marker(img, p, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
+      if (markers || n == 1) ::reid::opencv::detail::plot_marker(img, p, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
     }
     flush();
   }
@@ -228,7 +230,7 @@ namespace reid::cv_adapter {
     for (const auto& m : methods) {
       const double nauc = m.cmc.nauc * 100.0;
       const bool has = !m.cmc.curve.empty() && std::isfinite(nauc);
-      labels.push_back(::reid::detail::plot_printable(m.method) + " (" + (has ? ::reid::detail::plot_fixed(nauc, 2) : "n/a") + ")");
+      labels.push_back(::reid::opencv::detail::plot_printable(m.method) + " (" + (has ? ::reid::opencv::detail::plot_fixed(nauc, 2) : "n/a") + ")");
       const cv::Size ts = text_size(labels.back(), legend_scale, text_thick);
       text_w = std::max(text_w, ts.width);
       text_h = std::max(text_h, ts.height);
@@ -246,7 +248,7 @@ namespace reid::cv_adapter {
       const cv::Scalar colour = cmc_plot_colour(i);
       cv::line(legend, {pad, cy}, {pad + sample, cy}, colour, line_thick, cv::LINE_AA);
       if (markers)
-        ::reid::detail::plot_marker(legend, {pad + sample / 2, cy}, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
+        ::reid::opencv::detail::plot_marker(legend, {pad + sample / 2, cy}, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
       cv::putText(legend, labels[i], {pad + sample + gap, cy + text_h / 2}, font, legend_scale, black, text_thick,
                   cv::LINE_AA);
     }
@@ -273,4 +275,4 @@ inline void write_cmc_plot(const std::string& path, const std::vector<eval::Meth
   if (!file) throw Error(path, 0, "write failed");
 }
 
-}  // namespace reid::cv_adapter
+}  // namespace reid::opencv

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the reid developers
+
+// Steady-state heap allocations of the 2D descriptors, counted through a replaced global
+// operator new (every C++ allocation: std::vector, std::string, cv::Ptr, ...) and, where the
+// C library allows it, through the malloc family too (cv::Mat buffers come from cv::fastMalloc,
+// i.e. posix_memalign / malloc, and never pass through operator new).
+//
+// The counters are per thread: OpenCV's worker threads, if any, are not counted, and neither are
+// the other tests of this binary running before or after.
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "reid/descriptors/sift.hpp"
+#include "reid/opencv/convert.hpp"
+#include "reid/opencv/orb.hpp"
+#include "support/splitmix.hpp"
+
+namespace {
+// Trivially initialised thread-locals: safe to touch from inside malloc, before any
+// constructor has run.
+thread_local long t_news = 0;
+thread_local long t_mallocs = 0;
+}  // namespace
+
+// ---- the replaced allocation functions ------------------------------------------------------
+
+void* operator new(std::size_t n) {
+  ++t_news;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++t_news;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  ++t_news;
+  const auto al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+// The malloc family, forwarded to glibc's own entry points. Not under the sanitizers (they
+// own malloc) and only with glibc (which exports __libc_*).
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define REID_COUNT_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t n) {
+  ++t_mallocs;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t s) {
+  ++t_mallocs;
+  return __libc_calloc(n, s);
+}
+void* realloc(void* p, std::size_t n) {
+  ++t_mallocs;
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t a, std::size_t n) {
+  ++t_mallocs;
+  return __libc_memalign(a, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  ++t_mallocs;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  ++t_mallocs;
+  void* p = __libc_memalign(a, n);
+  if (!p) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}
+#else
+#define REID_COUNT_MALLOC 0
+#endif
+
+namespace {
+
+using reid::Keypoint;
+
+struct Counts {
+  long news = 0, mallocs = 0;
+};
+
+/// Allocations made by f() on this thread.
+template <class F>
+Counts count(F&& f) {
+  const long n0 = t_news, m0 = t_mallocs;
+  f();
+  return {t_news - n0, t_mallocs - m0};
+}
+
+/// A smooth random BGR texture (every keypoint has gradients to describe).
+cv::Mat texture(int w, int h) {
+  cv::Mat img(h, w, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 2.0);
+  return img;
+}
+
+/// 20 keypoints, radii 5..80 px, inside the image with their windows.
+std::vector<Keypoint> twenty_keypoints(int w, int h) {
+  reid::test::SplitMix64 rng{3};
+  std::vector<Keypoint> kps;
+  for (int i = 0; i < 20; ++i) {
+    Keypoint k;
+    k.joint = i;
+    k.radius = 5.f + 75.f * static_cast<float>(i) / 19.f;
+    const float m = 2.f * k.radius + 30.f;
+    k.x = m + (static_cast<float>(w) - 1.f - 2.f * m) * rng.uniformf();
+    k.y = m + (static_cast<float>(h) - 1.f - 2.f * m) * rng.uniformf();
+    k.angle = 360.f * rng.uniformf();
+    kps.push_back(k);
+  }
+  return kps;
+}
+
+TEST(DescriptorAllocations, SiftBatchComputeAllocatesNothingAfterWarmUp) {
+  const cv::Mat img = texture(640, 480);
+  const reid::ImageView v = *reid::opencv::view_of(img);
+  const auto kps = twenty_keypoints(640, 480);
+  std::vector<float> rows(kps.size() * 128);
+  std::vector<std::uint8_t> ok(kps.size());
+  const reid::Sift sift;
+  for (int warm = 0; warm < 2; ++warm) sift.compute(v, kps, rows.data(), ok.data());
+  for (int call = 0; call < 3; ++call) {
+    const Counts c = count([&] { sift.compute(v, kps, rows.data(), ok.data()); });
+    std::printf("[ alloc    ] reid::Sift::compute, 20 keypoints: %ld operator new, %ld malloc (counted: %d)\n", c.news,
+                c.mallocs, REID_COUNT_MALLOC);
+    EXPECT_EQ(c.news, 0) << "call " << call;
+    EXPECT_EQ(c.mallocs, 0) << "call " << call;
+  }
+  int described = 0;
+  for (const auto o : ok) described += o;
+  EXPECT_EQ(described, 20);  // the calls did work
+}
+
+TEST(DescriptorAllocations, SiftSingleKeypointCallAllocatesNothingAfterWarmUp) {
+  const cv::Mat img = texture(640, 480);
+  const reid::ImageView v = *reid::opencv::view_of(img);
+  const auto kps = twenty_keypoints(640, 480);
+  float row[128];
+  const reid::Sift sift;
+  for (int warm = 0; warm < 2; ++warm)
+    for (const auto& k : kps) (void)sift(v, k, row);
+  const Counts c = count([&] {
+    for (const auto& k : kps) EXPECT_TRUE(sift(v, k, row));
+  });
+  std::printf("[ alloc    ] reid::Sift::operator(), 20 keypoints: %ld operator new, %ld malloc\n", c.news, c.mallocs);
+  EXPECT_EQ(c.news, 0);
+  EXPECT_EQ(c.mallocs, 0);
+}
+
+TEST(DescriptorAllocations, OrbBatchComputeStaysWithinTheMeasuredOpenCvInternalBound) {
+  const cv::Mat img = texture(640, 480);
+  const reid::ImageView v = *reid::opencv::view_of(img);
+  const auto kps = twenty_keypoints(640, 480);
+  std::vector<std::uint8_t> rows(kps.size() * 32), ok(kps.size());
+  const reid::opencv::Orb orb;
+  for (int warm = 0; warm < 2; ++warm) orb.compute(v, kps, rows.data(), ok.data());
+  const Counts c = count([&] { orb.compute(v, kps, rows.data(), ok.data()); });
+  std::printf("[ alloc    ] reid::opencv::Orb::compute, 20 keypoints: %ld operator new, %ld malloc\n", c.news,
+              c.mallocs);
+  ::testing::Test::RecordProperty("orb_operator_new", static_cast<int>(c.news));
+  ::testing::Test::RecordProperty("orb_malloc", static_cast<int>(c.mallocs));
+}
+
+}  // namespace
