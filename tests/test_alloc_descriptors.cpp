@@ -7,7 +7,8 @@
 // i.e. posix_memalign / malloc, and never pass through operator new).
 //
 // The counters are per thread: OpenCV's worker threads, if any, are not counted, and neither are
-// the other tests of this binary running before or after.
+// the other tests of this binary running before or after. The replacements forward to the C
+// library, so the other tests of the binary run as before.
 
 #include <gtest/gtest.h>
 
@@ -180,18 +181,42 @@ TEST(DescriptorAllocations, SiftSingleKeypointCallAllocatesNothingAfterWarmUp) {
   EXPECT_EQ(c.mallocs, 0);
 }
 
-TEST(DescriptorAllocations, OrbBatchComputeStaysWithinTheMeasuredOpenCvInternalBound) {
+TEST(DescriptorAllocations, OrbBatchComputeAllocatesOnlyInsideOpenCvsOrbAfterWarmUp) {
   const cv::Mat img = texture(640, 480);
   const reid::ImageView v = *reid::opencv::view_of(img);
   const auto kps = twenty_keypoints(640, 480);
   std::vector<std::uint8_t> rows(kps.size() * 32), ok(kps.size());
   const reid::opencv::Orb orb;
   for (int warm = 0; warm < 2; ++warm) orb.compute(v, kps, rows.data(), ok.data());
-  const Counts c = count([&] { orb.compute(v, kps, rows.data(), ok.data()); });
-  std::printf("[ alloc    ] reid::opencv::Orb::compute, 20 keypoints: %ld operator new, %ld malloc\n", c.news,
-              c.mallocs);
-  ::testing::Test::RecordProperty("orb_operator_new", static_cast<int>(c.news));
-  ::testing::Test::RecordProperty("orb_malloc", static_cast<int>(c.mallocs));
+  const Counts ours = count([&] { orb.compute(v, kps, rows.data(), ok.data()); });
+  int described = 0;
+  for (const auto o : ok) described += o;
+  ASSERT_EQ(described, 20);
+  // What cv::ORB::compute alone allocates on the same window stack (warm, same thread): its
+  // image pyramid, per-level keypoint vectors and sampling pattern, none of which a caller
+  // can hand in. Everything else Orb does is in reused per-thread buffers.
+  auto& s = reid::opencv::detail::orb_scratch();
+  const cv::Mat stack = s.stack_rows.rowRange(0, 20 * reid::opencv::detail::kOrbWindow);
+  std::vector<cv::KeyPoint> cv_kps = s.cv_kps;
+  cv::Mat desc;
+  for (int warm = 0; warm < 2; ++warm) {
+    cv_kps = s.cv_kps;
+    reid::opencv::detail::window_orb().compute(stack, cv_kps, desc);
+  }
+  cv_kps = s.cv_kps;
+  const Counts opencv = count([&] { reid::opencv::detail::window_orb().compute(stack, cv_kps, desc); });
+  std::printf("[ alloc    ] reid::opencv::Orb::compute, 20 keypoints: %ld operator new, %ld malloc; of which "
+              "cv::ORB::compute: %ld operator new, %ld malloc\n",
+              ours.news, ours.mallocs, opencv.news, opencv.mallocs);
+  ::testing::Test::RecordProperty("orb_operator_new", static_cast<int>(ours.news));
+  ::testing::Test::RecordProperty("orb_malloc", static_cast<int>(ours.mallocs));
+  EXPECT_LE(ours.news, opencv.news);
+  if (REID_COUNT_MALLOC) {
+    EXPECT_LE(ours.mallocs, opencv.mallocs);
+  }
+  // Measured with OpenCV 4.6 (Debian 12): 30 operator new, 38 malloc in all (before the
+  // per-thread buffers: 196 and 221). The bound leaves room for another OpenCV version only.
+  EXPECT_LE(ours.news, 60);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// reid::Sift (local patches) against OpenCV's whole-image SIFT (reid::opencv::OpenCvSift).
+// reid::Sift (local patches) against OpenCV's whole-image SIFT (reid::opencv::reference::OpenCvSift),
+// and the grey patch the 2D descriptors share.
 
 #include <gtest/gtest.h>
 
@@ -13,10 +14,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "reid/core/concepts.hpp"
+#include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/descriptors/sift.hpp"
 #include "reid/distances/distance.hpp"
 #include "reid/opencv/convert.hpp"
@@ -548,6 +552,149 @@ TEST(SiftOk, ConcurrentCallsFromTwoThreadsGiveTheSameRows) {
   }
 }
 
+// ---- featureless patches ------------------------------------------------------------------
+
+/// A keypoint of radius r at (x, y), angle 0.
+Keypoint at(float x, float y, float r) {
+  Keypoint k;
+  k.x = x;
+  k.y = y;
+  k.radius = r;
+  return k;
+}
+
+TEST(SiftFeatureless, AFlatPatchIsNotDescribableWhateverItsGreyLevelColourOrScale) {
+  for (const cv::Scalar& colour : {cv::Scalar(0, 0, 0), cv::Scalar(77, 77, 77), cv::Scalar(255, 255, 255),
+                                  cv::Scalar(10, 200, 90)}) {
+    const cv::Mat img(480, 640, CV_8UC3, colour);
+    const ImageView v = *reid::opencv::view_of(img);
+    std::vector<Keypoint> kps;
+    for (const float r : {2.f, 10.f, 21.f, 42.f, 80.f}) kps.push_back(at(320.f, 240.f, r));
+    const Sift sift;
+    const Rows a = describe(sift, v, kps);
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      ASSERT_TRUE(sift.describable(kps[i], 640, 480)) << i;  // geometrically fine ...
+      EXPECT_EQ(a.ok[i], 0) << "r=" << kps[i].radius;      // ... but there is nothing to describe
+      EXPECT_TRUE(std::all_of(a.row(i), a.row(i) + kDims, [](float x) { return x == 0.f; })) << i;
+      float row[kDims];
+      EXPECT_FALSE(sift(v, kps[i], row)) << i;
+    }
+    // a threshold of 0 still refuses exactly flat patches (no orientation at all)
+    Sift zero;
+    zero.setting.min_gradient = 0.f;
+    EXPECT_EQ(describe(zero, v, kps).ok, std::vector<std::uint8_t>(kps.size(), 0));
+  }
+}
+
+TEST(SiftFeatureless, ATexturedPatchBesideAFlatOneIsStillDescribedAndUnchanged) {
+  cv::Mat img = procedural_image(640, 480, 41);
+  img(cv::Rect(320, 0, 320, 480)).setTo(cv::Scalar(90, 120, 150));  // right half flat
+  const ImageView v = *reid::opencv::view_of(img);
+  const std::vector<Keypoint> kps = {at(150.f, 240.f, 21.f), at(500.f, 240.f, 21.f), at(150.f, 120.f, 8.f),
+                                     at(480.f, 360.f, 8.f)};
+  const Rows a = describe(Sift{}, v, kps);
+  EXPECT_EQ(a.ok, (std::vector<std::uint8_t>{1, 0, 1, 0}));
+  // the textured rows are what they are alone, and still OpenCV's
+  const Rows ref = describe(OpenCvSift{}, v, kps);
+  for (const std::size_t i : {std::size_t{0}, std::size_t{2}}) {
+    const Rows alone = describe(Sift{}, v, {kps[i]});
+    EXPECT_TRUE(std::equal(alone.data.begin(), alone.data.end(), a.row(i))) << i;
+    EXPECT_GE(cosine(a.row(i), ref.row(i)), 0.9999) << i;
+  }
+  // OpenCV describes the flat one as an all-zero row (documented on OpenCvSift)
+  EXPECT_EQ(ref.ok[1], 1);
+  EXPECT_TRUE(std::all_of(ref.row(1), ref.row(1) + kDims, [](float x) { return x == 0.f; }));
+}
+
+TEST(SiftFeatureless, TheThresholdIsASettingAndANegativeOneDescribesFlatPatchesAsZeroRows) {
+  // A faint vertical sinusoid, 3 grey levels of amplitude over a 20 px period: about 0.6
+  // grey levels per pixel of mean gradient before the octave's blur, ~0.35 after.
+  cv::Mat faint(480, 640, CV_8UC1);
+  for (int y = 0; y < faint.rows; ++y)
+    for (int x = 0; x < faint.cols; ++x)
+      faint.at<std::uint8_t>(y, x) =
+          static_cast<std::uint8_t>(std::lrint(128.0 + 3.0 * std::sin(2.0 * 3.14159265358979 * x / 20.0)));
+  const ImageView v = *reid::opencv::view_of(faint);
+  const Keypoint k = at(320.f, 240.f, 21.f);
+  float row[kDims];
+  EXPECT_TRUE(Sift{}(v, k, row));  // faint, but a direction: described by default
+  Sift strict;
+  strict.setting.min_gradient = 1.f;
+  EXPECT_FALSE(strict(v, k, row));
+  // a negative threshold turns the test off: a flat patch gives OpenCV's all-zero row
+  const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(128));
+  Sift off;
+  off.setting.min_gradient = -1.f;
+  ASSERT_TRUE(off(*reid::opencv::view_of(flat), k, row));
+  EXPECT_TRUE(std::all_of(row, row + kDims, [](float x) { return x == 0.f; }));
+}
+
+// ---- the shared grey patch ----------------------------------------------------------------
+
+TEST(GreyPatch, EqualsTheWholeImageGreyAcrossTheBorderForEveryPixelFormat) {
+  const cv::Mat bgr = procedural_image(64, 48, 51);
+  cv::Mat gray;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  cv::Mat reflect, replicate;
+  const int pad = 10;
+  cv::copyMakeBorder(gray, reflect, pad, pad, pad, pad, cv::BORDER_REFLECT_101);
+  cv::copyMakeBorder(gray, replicate, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  const reid::detail::PixelRect region{-7, -5, 70, 52};  // reaches past every side
+  for (const PixelFormat f :
+       {PixelFormat::kGray8, PixelFormat::kRGB8, PixelFormat::kBGR8, PixelFormat::kRGBA8, PixelFormat::kBGRA8}) {
+    const Converted c = convert(bgr, f, 5);
+    // the one pixel-format switch (reid::gray_row) is OpenCV's cvtColor
+    std::vector<std::uint8_t> line(64);
+    for (int y = 0; y < 48; ++y) {
+      c.view.gray_row(y, 0, 64, line.data());
+      ASSERT_TRUE(std::equal(line.begin(), line.end(), gray.ptr<std::uint8_t>(y))) << static_cast<int>(f) << " y " << y;
+    }
+    reid::detail::GreyPatchScratch s;
+    const reid::detail::GreyPatch p = reid::detail::grey_patch(c.view, 0, region, 0.0, s);
+    std::vector<std::uint8_t> rep(static_cast<std::size_t>(region.width()));
+    for (int y = region.y0; y <= region.y1; ++y) {
+      reid::detail::load_grey_row(c.view, y, region.x0, region.width(), rep.data(), reid::detail::Border::kReplicate);
+      for (int x = region.x0; x <= region.x1; ++x) {
+        ASSERT_EQ(p.at(x, y), static_cast<float>(reflect.at<std::uint8_t>(y + pad, x + pad))) << x << "," << y;
+        ASSERT_EQ(rep[static_cast<std::size_t>(x - region.x0)], replicate.at<std::uint8_t>(y + pad, x + pad))
+            << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(GreyPatch, AtAnOctaveAndBlurIsTheSameWindowOfTheWholeImageFilteredByOpenCv) {
+  const cv::Mat bgr = procedural_image(160, 120, 52);
+  const ImageView v = *reid::opencv::view_of(bgr);
+  cv::Mat gray, g32;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  gray.convertTo(g32, CV_32F);
+  // octave 1: the [1 2 1] / 4 binomial (reflect-101 border) sampled at the even pixels
+  const cv::Mat binomial = (cv::Mat_<float>(1, 3) << 0.25f, 0.5f, 0.25f);
+  cv::Mat reduced;
+  cv::sepFilter2D(g32, reduced, CV_32F, binomial, binomial, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
+  // then a Gaussian of sigma 1.3 octave pixels, with the kernel grey_patch uses
+  std::vector<float> k;
+  std::vector<double> work;
+  const int m = reid::detail::gaussian_kernel(1.3, k, work);
+  ASSERT_EQ(m, 4);
+  double var = 0.0;
+  for (int i = -m; i <= m; ++i) var += static_cast<double>(i) * i * k[static_cast<std::size_t>(i + m)];
+  EXPECT_NEAR(var, 1.3 * 1.3, 1e-5);  // the variance is exact despite the truncation
+  cv::Mat half(60, 80, CV_32F);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) half.at<float>(y, x) = reduced.at<float>(2 * y, 2 * x);
+  const cv::Mat kernel(1, 2 * m + 1, CV_32F, k.data());
+  cv::Mat want;
+  cv::sepFilter2D(half, want, CV_32F, kernel, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
+  // an interior window (the blur's margins read real pixels, as in the whole image)
+  const reid::detail::PixelRect region{20, 15, 50, 40};
+  reid::detail::GreyPatchScratch s;
+  const reid::detail::GreyPatch p = reid::detail::grey_patch(v, 1, region, 1.3, s);
+  for (int y = region.y0; y <= region.y1; ++y)
+    for (int x = region.x0; x <= region.x1; ++x) ASSERT_NEAR(p.at(x, y), want.at<float>(y, x), 1e-3f) << x << "," << y;
+}
+
 // ---- scale assignment and the OpenCV keypoint ---------------------------------------------
 
 TEST(SiftScale, SizeCoversTheRadiusAndLevelIsTheNearestThirdOfAnOctave) {
@@ -574,6 +721,16 @@ TEST(SiftScale, SizeCoversTheRadiusAndLevelIsTheNearestThirdOfAnOctave) {
   EXPECT_FALSE(sift.level(0.f));
   EXPECT_FALSE(sift.level(-1.f));
   EXPECT_FALSE(sift.level(std::numeric_limits<float>::quiet_NaN()));
+}
+
+TEST(SiftScale, NameIsAStringViewAndUnusableKeypointsHaveNoCvKeypoint) {
+  static_assert(std::is_same_v<decltype(Sift::kName), const std::string_view>);
+  static_assert(std::is_same_v<decltype(OpenCvSift::kName), const std::string_view>);
+  EXPECT_EQ(Sift::kName, "sift");
+  Keypoint k = at(10.f, 10.f, 12.f);
+  EXPECT_TRUE(reid::opencv::to_cv_keypoint(k, Sift{}));
+  k.issue = reid::KeypointIssue::kBehindCamera;
+  EXPECT_FALSE(reid::opencv::to_cv_keypoint(k, Sift{}));
 }
 
 TEST(SiftScale, CvKeypointCarriesSizeAngleAndPackedOctave) {
