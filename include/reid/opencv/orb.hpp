@@ -15,8 +15,7 @@
 //   Gaussian, sigma 2). A keypoint at octave L is sampled at pixel round(pt / s^L) of level L,
 //   with the BRIEF pattern turned by the keypoint's angle (size is ignored).
 //   `Orb` builds only the 51x51 window of level L around that pixel. It rebuilds the window
-//   level by level from a full-resolution grey crop (reid's shared grey rows, OpenCV's
-//   weights), using INTER_LINEAR_EXACT's documented
+//   level by level from a full-resolution grey crop, using INTER_LINEAR_EXACT's documented
 //   fixed-point rule (OpenCV's bit-exactness test states the rule; OpenCV's coefficients are
 //   computed from the whole-level sizes). So every window pixel equals the whole-image pyramid
 //   pixel (the port: reid/opencv/detail/linear_exact_resize.hpp). Then OpenCV's own ORB is run once on a vertical stack of all the windows, with each
@@ -41,12 +40,12 @@
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string_view>
 #include <vector>
 
 #include "reid/core/image_view.hpp"
-#include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/keypoints/keypoint.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/detail/linear_exact_resize.hpp"
@@ -280,7 +279,9 @@ class Orb {
         detail::source_span(s.lo_y[u], s.hi_y[u], src.height, d.height, s.lo_y[u - 1], s.hi_y[u - 1]);
       }
       // Level 0: the grey crop (inside the image: the level-L box is inside level L, and the
-      // taps of INTER_LINEAR_EXACT are clamped to each level).
+      // taps of INTER_LINEAR_EXACT are clamped to each level). cv::cvtColor (OpenCV's SIMD
+      // conversion, the same values as reid::gray_row) writes straight into the window's
+      // buffer through a header, so it allocates nothing.
       detail::LevelWindow& w0 = s.win[0];
       w0.x0 = s.lo_x[0];
       w0.y0 = s.lo_y[0];
@@ -288,10 +289,16 @@ class Orb {
       w0.h = s.hi_y[0] - s.lo_y[0] + 1;
       const std::size_t crop = static_cast<std::size_t>(w0.w) * static_cast<std::size_t>(w0.h);
       if (w0.px.size() < crop) w0.px.resize(crop);
-      for (int y = 0; y < w0.h; ++y)
-        reid::detail::load_grey_row(image, w0.y0 + y, w0.x0, w0.w,
-                                    w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w0.w),
-                                    reid::detail::Border::kReplicate);
+      const cv::Rect rect(w0.x0, w0.y0, w0.w, w0.h);
+      if (rect.x < 0 || rect.y < 0 || rect.x + rect.width > image.width || rect.y + rect.height > image.height)
+        continue;  // cannot happen (see above); the group's keypoints stay "not described"
+      const cv::Mat src = mat_of(image)(rect);
+      cv::Mat dst(w0.h, w0.w, CV_8UC1, w0.px.data());
+      const int code = cv_colour_codes(image.format).to_gray;
+      if (code < 0)
+        src.copyTo(dst);
+      else
+        cv::cvtColor(src, dst, code);
       // Levels 1..L, each from the previous one, as OpenCV's pyramid does.
       int cur = 0;
       for (int l = 1; l <= L; ++l) {

@@ -66,9 +66,8 @@ inline void atan2_deg(const float* __restrict y, const float* __restrict x, floa
 /// weighted_mag[k] = w_k |(dx_k, dy_k)| with central differences dx = I(x+1) - I(x-1), so the
 /// mean is halved; weight_sum = sum of w_k.
 [[nodiscard]] inline float mean_gradient(const float* weighted_mag, std::size_t count, float weight_sum) noexcept {
-  double sum = 0.0;
-  for (std::size_t k = 0; k < count; ++k) sum += static_cast<double>(weighted_mag[k]);
-  return weight_sum > 0.f ? static_cast<float>(0.5 * sum / static_cast<double>(weight_sum)) : 0.f;
+  const float sum = Eigen::Map<const Eigen::ArrayXf>(weighted_mag, static_cast<Eigen::Index>(count)).sum();
+  return weight_sum > 0.f ? 0.5f * sum / weight_sum : 0.f;
 }
 
 /// OpenCV's descriptor math on a local octave patch. `patch` covers at least job.need
@@ -109,7 +108,6 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
   constexpr float half = static_cast<float>(d) / 2.f - 0.5f;  // d/2 - 0.5, d even
   const int jlo = std::max(-e, 1 - job.cx), jhi = std::min(e, oct_w - 2 - job.cx);
   std::size_t count = 0;
-  float weight_sum = 0.f;
   for (int i = -e; i <= e; ++i) {
     const int r = job.cy + i;
     if (r <= 0 || r >= oct_h - 1) continue;
@@ -126,17 +124,18 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
       sx[count] = prow[j + 1] - prow[j - 1];
       sy[count] = pup[j] - pdown[j];
       sw[count] = wi * wr[j + e];
-      weight_sum += sw[count];
       sr[count] = rbin;
       sc[count] = cbin;
       ++count;
     }
   }
   // 2. weighted gradient magnitude into sw, orientation (degrees) into so
+  float weight_sum = 0.f;
   {
     // Eigen's packet sqrt: a plain loop would not vectorise under math-errno
     using Arr = Eigen::Map<Eigen::ArrayXf>;
     const Eigen::Index cnt = static_cast<Eigen::Index>(count);
+    weight_sum = Arr(sw, cnt).sum();
     Arr(sw, cnt) *= (Arr(sx, cnt).square() + Arr(sy, cnt).square()).sqrt();
   }
   // A featureless patch has no orientation to histogram: its row would be all zero (or, for
