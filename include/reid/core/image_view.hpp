@@ -124,6 +124,8 @@ struct ImageView {
 };
 
 /// An owning 8-bit image, e.g. what the synthetic generator renders.
+/// Thread safety: a plain value; const access is safe concurrently, writing the pixels needs
+/// exclusive access; a view() stays valid while `pixels` is not resized.
 struct Image {
   std::vector<std::uint8_t> pixels;
   int width = 0, height = 0;
@@ -143,6 +145,8 @@ struct Image {
 };
 
 /// An owning single-channel float image (depth in metres, 0 or NaN = no measurement).
+/// Thread safety: a plain value; const access is safe concurrently, mutation needs exclusive
+/// access.
 struct DepthImage {
   std::vector<float> metres;
   int width = 0, height = 0;
