@@ -12,3 +12,4 @@ endfunction()
 
 reid_benchmark(bench_extract SOURCES bench_sift.cpp bench_orb.cpp LIBS reid::opencv)
 reid_benchmark(bench_matching SOURCES bench_matching.cpp LIBS reid::flann reid::opencv)
+reid_benchmark(bench_pipeline SOURCES bench_pipeline.cpp LIBS reid::reid)
