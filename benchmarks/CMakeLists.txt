@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-find_package(benchmark REQUIRED)
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(FATAL_ERROR "reid: the benchmarks need Google Benchmark, not found. Install it (sudo apt-get install "
+                      "libbenchmark-dev), set benchmark_DIR / CMAKE_PREFIX_PATH, or configure with -DREID_BUILD_BENCHMARKS=OFF.")
+endif()
 
 # reid_benchmark(name SOURCES a.cpp ... LIBS target ...): one Google Benchmark program.
 function(reid_benchmark name)
@@ -10,5 +14,9 @@ function(reid_benchmark name)
   target_compile_definitions(${name} PRIVATE REID_DATA_DIR="${REID_DATA_DIR}")
 endfunction()
 
-reid_benchmark(bench_extract SOURCES bench_sift.cpp bench_orb.cpp LIBS reid::opencv)
-reid_benchmark(bench_matching SOURCES bench_matching.cpp LIBS reid::flann reid::opencv)
+if(TARGET reid::opencv)
+  reid_benchmark(bench_extract SOURCES bench_sift.cpp bench_orb.cpp LIBS reid::opencv)
+endif()
+if(TARGET reid::opencv AND TARGET reid::flann)
+  reid_benchmark(bench_matching SOURCES bench_matching.cpp LIBS reid::flann reid::opencv)
+endif()

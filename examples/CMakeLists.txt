@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
-add_executable(reid_eval reid_eval.cpp)
-target_link_libraries(reid_eval PRIVATE reid::opencv reid::flann reid_warnings)
+if(TARGET reid::opencv AND TARGET reid::flann)
+  add_executable(reid_eval reid_eval.cpp)
+  target_link_libraries(reid_eval PRIVATE reid::opencv reid::flann reid_warnings)
+else()
+  message(STATUS "reid: reid_eval not built (it needs REID_WITH_OPENCV=ON and REID_WITH_FLANN=ON)")
+endif()
 
 add_executable(custom_descriptor custom_descriptor.cpp)
 target_link_libraries(custom_descriptor PRIVATE reid::reid reid_warnings)

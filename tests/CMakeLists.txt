@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-find_package(GTest REQUIRED)
+find_package(GTest QUIET)
+if(NOT GTest_FOUND AND NOT GTEST_FOUND)
+  message(FATAL_ERROR "reid: the tests need GoogleTest, not found. Install it (sudo apt-get install libgtest-dev "
+                      "libgmock-dev), set GTest_DIR / CMAKE_PREFIX_PATH, or configure with -DREID_BUILD_TESTS=OFF.")
+endif()
 include(GoogleTest)
 
 # reid_test(name SOURCES a.cpp ... LIBS target ... [LABELS l ...]): one GoogleTest program, tests
@@ -19,16 +23,40 @@ endfunction()
 
 # Pure core (Eigen only).
 reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_synth.cpp test_io.cpp test_demo.cpp LIBS reid::reid)
-# OpenCV and FLANN adapters, checked against the references.
-reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_plot.cpp LIBS reid::opencv)
-reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
+# OpenCV and FLANN adapters, checked against the references (only with their components).
+if(TARGET reid::opencv)
+  reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_plot.cpp LIBS reid::opencv)
+endif()
+if(TARGET reid::flann AND TARGET reid::opencv)
+  reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
+endif()
 
-# Downstream use: find_package after install, and add_subdirectory.
-foreach(mode find_package subdirectory)
-  add_test(NAME consumer_${mode}
-           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DREID_SOURCE=${PROJECT_SOURCE_DIR} -DREID_BUILD=${PROJECT_BINARY_DIR}
-                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-  set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 600 LABELS consumer)
+# Downstream use (tests/consumer/run_consumer.cmake says what each scenario proves): the package from an
+# installed tree, component by component; FLANN found only through the package config; clear messages
+# for a component that was not installed and for a missing FLANN; add_subdirectory installs nothing.
+# They configure, build and install small projects (-j2): label "consumer", skipped by the sanitizer gates.
+set(reid_consumer_scenarios
+    installed_components=installed_package_provides_core_opencv_flann_and_both
+    flann_only_via_package=flann_include_dir_comes_from_package_config
+    missing_component=component_not_installed_names_the_option
+    missing_flann_hint=missing_flann_names_debian_packages_and_option
+    subdirectory=subproject_installs_nothing_of_reid)
+foreach(entry ${reid_consumer_scenarios})
+  string(REPLACE "=" ";" kv "${entry}")
+  list(GET kv 0 scenario)
+  list(GET kv 1 name)
+  if(scenario MATCHES "installed_components|missing_flann_hint" AND NOT (REID_INSTALL AND TARGET reid::opencv AND TARGET reid::flann))
+    continue()  # they install this build: needs REID_INSTALL and both components
+  endif()
+  if(scenario MATCHES "flann_only|missing_flann|subdirectory" AND NOT TARGET reid::flann)
+    continue()
+  endif()
+  add_test(NAME consumer.${name}
+           COMMAND ${CMAKE_COMMAND} -DSCENARIO=${scenario} -DREID_SOURCE=${PROJECT_SOURCE_DIR} -DREID_BUILD=${PROJECT_BINARY_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer/${scenario} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DSYSTEM_FLANN_INCLUDE=${REID_FLANN_INCLUDE_DIR} -DSYSTEM_LZ4_INCLUDE=${REID_LZ4_INCLUDE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer.${name} PROPERTIES TIMEOUT 900 LABELS consumer RUN_SERIAL ON)
 endforeach()
 
 # Compile-fail tests: each file must be rejected with its reid: message (static_assert).
@@ -61,8 +89,9 @@ add_test(NAME compile_fail.control_pipeline_compiles
 set_tests_properties(compile_fail.control_pipeline_compiles PROPERTIES LABELS compile_fail)
 
 # Header hygiene: every public header compiles on its own (included twice, for the guard), and
-# the core headers compile with Eigen alone (the layering of DESIGN.md: only reid/opencv/* may
-# include OpenCV, only reid/flann/* FLANN).
+# the core headers compile with Eigen alone (only reid/opencv/* may include OpenCV, only
+# reid/flann/* FLANN). The layers of ../shared/DESIGN.md between reid's own folders are checked by
+# scripts/check_layers.cmake (the rank table lives there), below.
 file(GLOB_RECURSE reid_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/reid/*.hpp)
 set(reid_hc_core)
@@ -71,7 +100,14 @@ set(reid_hc_flann)
 foreach(h ${reid_headers})
   string(MAKE_C_IDENTIFIER "${h}" id)
   set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
-  file(CONFIGURE OUTPUT ${src} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+  set(content "#include \"${h}\"\n#include \"${h}\"\n")
+  set(old "")
+  if(EXISTS ${src})
+    file(READ ${src} old)
+  endif()
+  if(NOT old STREQUAL content)  # rewrite only on change (no rebuild); CMake 3.16 has no file(CONFIGURE)
+    file(WRITE ${src} "${content}")
+  endif()
   if(h MATCHES "^reid/opencv/|^reid/reid_opencv")
     list(APPEND reid_hc_opencv ${src})
   elseif(h MATCHES "^reid/flann/|^reid/reid_flann")
@@ -82,19 +118,47 @@ foreach(h ${reid_headers})
 endforeach()
 add_library(reid_header_check_core OBJECT ${reid_hc_core})
 target_link_libraries(reid_header_check_core PRIVATE reid::reid reid_warnings)
-if(reid_hc_opencv)
+if(reid_hc_opencv AND TARGET reid::opencv)
   add_library(reid_header_check_opencv OBJECT ${reid_hc_opencv})
   target_link_libraries(reid_header_check_opencv PRIVATE reid::opencv reid_warnings)
 endif()
-if(reid_hc_flann)
+if(reid_hc_flann AND TARGET reid::flann AND TARGET reid::opencv)
   add_library(reid_header_check_flann OBJECT ${reid_hc_flann})
   target_link_libraries(reid_header_check_flann PRIVATE reid::flann reid::opencv reid_warnings)
 endif()
 
+# Layers: the real tree must hold the table; each fixture of tests/layers/ must be caught with its message.
+set(reid_check_layers ${PROJECT_SOURCE_DIR}/scripts/check_layers.cmake)
+add_test(NAME layers.no_header_includes_a_higher_layer
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/include -P ${reid_check_layers})
+add_test(NAME layers.check_accepts_a_well_layered_tree
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/good -P ${reid_check_layers})
+set(reid_layer_fixtures
+    "core_includes_matching=reid/core/base.hpp:5: core \\(layer 0\\) includes \"reid/matching/match.hpp\""
+    "detail_includes_io=reid/eval/detail/d.hpp:5: eval \\(layer 1\\) includes \"reid/io/reader.hpp\" of io"
+    "adapter_includes_adapter=adapter flann includes \"reid/opencv/adapter.hpp\" of adapter opencv"
+    "third_party_outside_adapter=descriptors includes <opencv2/core.hpp>: only reid/opencv/"
+    "relative_include=#include \"../io/reader.hpp\": include reid headers as \"reid/...\""
+    "unknown_folder=folder reid/newarea/ has no layer")
+foreach(entry ${reid_layer_fixtures})
+  string(FIND "${entry}" "=" eq)
+  string(SUBSTRING "${entry}" 0 ${eq} fixture)
+  math(EXPR eq "${eq} + 1")
+  string(SUBSTRING "${entry}" ${eq} -1 regex)
+  # The checker must fail (exit code) and say why (regex): run through a wrapper that checks both.
+  add_test(NAME layers.check_rejects_${fixture}
+           COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/${fixture} -DCHECKER=${reid_check_layers}
+                   "-DEXPECT=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/expect_violation.cmake)
+  set_tests_properties(layers.check_rejects_${fixture} PROPERTIES LABELS layers)
+endforeach()
+set_tests_properties(layers.no_header_includes_a_higher_layer layers.check_accepts_a_well_layered_tree PROPERTIES LABELS layers)
+
 # ODR: two translation units that include everything link into one program.
-add_executable(test_odr odr/odr_a.cpp odr/odr_b.cpp)
-target_link_libraries(test_odr PRIVATE reid::opencv reid::flann reid_warnings)
-add_test(NAME odr.two_translation_units_link_and_run COMMAND test_odr)
+if(TARGET reid::opencv AND TARGET reid::flann)
+  add_executable(test_odr odr/odr_a.cpp odr/odr_b.cpp)
+  target_link_libraries(test_odr PRIVATE reid::opencv reid::flann reid_warnings)
+  add_test(NAME odr.two_translation_units_link_and_run COMMAND test_odr)
+endif()
 
 # Concurrency (also run under ThreadSanitizer: cmake --preset tsan).
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)

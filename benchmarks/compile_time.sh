@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Compile cost of reid's headers for a user: g++ -O2 wall time of one translation unit per row,
+# best of N runs, printed as the Markdown table of benchmarks/README.md ("Compile time").
+#   benchmarks/compile_time.sh [RUNS]        (default 3; run it on an idle machine)
+# Environment: CXX (default g++), CXXFLAGS (default -std=c++17 -O2), EIGEN (default /usr/include/eigen3),
+# OPENCV (default /usr/include/opencv4). ccache is bypassed: the compiler is called directly.
+# With TRACE=DIR it also writes clang -ftime-trace JSON files of every row into DIR (clang++ needed).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+runs="${1:-3}"
+cxx="${CXX:-g++}"
+read -r -a flags <<< "${CXXFLAGS:--std=c++17 -O2}"
+eigen="${EIGEN:-/usr/include/eigen3}"
+opencv="${OPENCV:-/usr/include/opencv4}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+inc=(-I"$here/include" -isystem "$eigen" -isystem "$opencv")
+
+# label|source: "h:<header>" is a unit that includes only that header; "f:<path>" is a file of the repo.
+units=(
+  "baseline: empty main()|c:int main() { return 0; }"
+  "baseline: <Eigen/Core>|h:Eigen/Core"
+  "baseline: <opencv2/core.hpp>|h:opencv2/core.hpp"
+  "baseline: <opencv2/features2d.hpp>|h:opencv2/features2d.hpp"
+  "baseline: <flann/flann.hpp>|h:flann/flann.hpp"
+  "reid/core/signature.hpp|h:reid/core/signature.hpp"
+  "reid/core/skeleton.hpp|h:reid/core/skeleton.hpp"
+  "reid/core/concepts.hpp|h:reid/core/concepts.hpp"
+  "reid/matching/gallery.hpp|h:reid/matching/gallery.hpp"
+  "reid/aggregators/aggregators.hpp|h:reid/aggregators/aggregators.hpp"
+  "reid/descriptors/sift.hpp|h:reid/descriptors/sift.hpp"
+  "reid/pipeline/sps_pipeline.hpp|h:reid/pipeline/sps_pipeline.hpp"
+  "reid/eval/report.hpp|h:reid/eval/report.hpp"
+  "reid/io/gallery_file.hpp|h:reid/io/gallery_file.hpp"
+  "reid/io/camera_xml.hpp|h:reid/io/camera_xml.hpp"
+  "reid/synth/people.hpp|h:reid/synth/people.hpp"
+  "reid/reid.hpp (umbrella)|h:reid/reid.hpp"
+  "reid/opencv/sift.hpp|h:reid/opencv/sift.hpp"
+  "reid/reid_opencv.hpp (umbrella)|h:reid/reid_opencv.hpp"
+  "reid/flann/flann_gallery.hpp|h:reid/flann/flann_gallery.hpp"
+  "reid/reid_flann.hpp (umbrella)|h:reid/reid_flann.hpp"
+  "SPS program, narrow headers (tests/consumer/main.cpp)|f:tests/consumer/main.cpp"
+  "SPS program + synth (examples/custom_descriptor.cpp)|f:examples/custom_descriptor.cpp"
+)
+
+now() { date +%s.%N; }
+echo "| translation unit | g++ -O2 wall time (s), best of $runs |"
+echo "|---|---|"
+i=0
+for entry in "${units[@]}"; do
+  label="${entry%%|*}"
+  spec="${entry#*|}"
+  src="$work/u$i.cpp"
+  case "$spec" in
+    h:*) printf '#include <%s>\nint main() { return 0; }\n' "${spec#h:}" > "$src" ;;
+    c:*) printf '%s\n' "${spec#c:}" > "$src" ;;
+    f:*) src="$here/${spec#f:}" ;;
+  esac
+  best=""
+  for ((r = 0; r < runs; ++r)); do
+    t0=$(now)
+    "$cxx" "${flags[@]}" "${inc[@]}" -c "$src" -o "$work/u$i.o"
+    t1=$(now)
+    t=$(echo "$t1 - $t0" | bc -l)
+    if [ -z "$best" ] || [ "$(echo "$t < $best" | bc -l)" = 1 ]; then best=$t; fi
+  done
+  if [ -n "${TRACE:-}" ]; then
+    mkdir -p "$TRACE"
+    clang++ "${flags[@]}" "${inc[@]}" -ftime-trace -c "$src" -o "$TRACE/u$i.o"
+    mv "$TRACE/u$i.json" "$TRACE/$(echo "$label" | tr -c 'A-Za-z0-9_.\n' '_').json"
+    rm -f "$TRACE/u$i.o"
+  fi
+  printf '| %s | %.2f |\n' "$label" "$best"
+  i=$((i + 1))
+done
