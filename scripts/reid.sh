@@ -3,8 +3,9 @@
 # One entry point for set-up on a fresh Debian 12 machine.
 #   scripts/reid.sh demo   install what is missing, build reid_eval, run it on the built-in synthetic people
 #   scripts/reid.sh test   install what is missing, build everything, run the whole test suite (CTest)
-#   scripts/reid.sh gates  the reliability gates (after test): ASan+UBSan and TSan test runs, clang -Werror
-#                          build, clang-tidy on every public header, a bounded libFuzzer run of every reader
+#   scripts/reid.sh gates  the reliability gates (after test): clang-format check (.clang-format), ASan+UBSan
+#                          and TSan test runs, clang -Werror build, clang-tidy on every public header, a
+#                          bounded libFuzzer run of every reader
 #   scripts/reid.sh deps   only install the missing Debian packages
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), REID_DATA_DIR (real recordings,
 # default ../shared/data), CMAKE_ARGS (extra configure arguments).
@@ -35,6 +36,7 @@ gate_packages=(
   "clang:clang++ for the -Werror build and libFuzzer"
   "libclang-rt-14-dev:libFuzzer and the sanitizer runtimes of clang"
   "clang-tidy:static analysis of the headers"
+  "clang-format:the formatting check of the committed .clang-format (scripts/check_format.sh)"
 )
 
 install_deps() {
@@ -85,6 +87,8 @@ case "${1:-}" in
   gates)
     install_deps "${packages[@]}" "${gate_packages[@]}"
     t0=$SECONDS
+    echo "== gate: formatting (.clang-format, check mode)"
+    bash scripts/check_format.sh
     echo "== gate: AddressSanitizer + UndefinedBehaviorSanitizer"
     cmake --preset asan
     cmake --build --preset asan -j "$jobs"
