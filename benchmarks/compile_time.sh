@@ -17,15 +17,19 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 inc=(-I"$here/include" -isystem "$eigen" -isystem "$opencv")
 
-# label|source: "h:<header>" is a unit that includes only that header; "f:<path>" is a file of the repo.
+# label|source: "h:<header>[,<header>...]" is a unit that includes only those headers; "c:<code>" a unit of
+# that code; "f:<path>" is a file of the repo.
 units=(
   "baseline: empty main()|c:int main() { return 0; }"
   "baseline: <Eigen/Core>|h:Eigen/Core"
+  "baseline: <Eigen/Core> + <Eigen/Geometry>|h:Eigen/Core,Eigen/Geometry"
+  "baseline: <Eigen/Core> + <filesystem>|h:Eigen/Core,filesystem"
   "baseline: <opencv2/core.hpp>|h:opencv2/core.hpp"
   "baseline: <opencv2/features2d.hpp>|h:opencv2/features2d.hpp"
   "baseline: <flann/flann.hpp>|h:flann/flann.hpp"
   "reid/core/signature.hpp|h:reid/core/signature.hpp"
   "reid/core/skeleton.hpp|h:reid/core/skeleton.hpp"
+  "reid/core/camera.hpp|h:reid/core/camera.hpp"
   "reid/core/concepts.hpp|h:reid/core/concepts.hpp"
   "reid/matching/gallery.hpp|h:reid/matching/gallery.hpp"
   "reid/aggregators/aggregators.hpp|h:reid/aggregators/aggregators.hpp"
@@ -36,10 +40,13 @@ units=(
   "reid/io/camera_xml.hpp|h:reid/io/camera_xml.hpp"
   "reid/synth/people.hpp|h:reid/synth/people.hpp"
   "reid/reid.hpp (umbrella)|h:reid/reid.hpp"
+  "reid/reid.hpp without synth/ (what the umbrella would cost without the demo generator)|x:synth"
   "reid/opencv/sift.hpp|h:reid/opencv/sift.hpp"
-  "reid/reid_opencv.hpp (umbrella)|h:reid/reid_opencv.hpp"
+  "reid/reid_opencv.hpp (umbrella, adapters only)|h:reid/reid_opencv.hpp"
+  "reid/reid.hpp + reid/reid_opencv.hpp|h:reid/reid.hpp,reid/reid_opencv.hpp"
   "reid/flann/flann_gallery.hpp|h:reid/flann/flann_gallery.hpp"
-  "reid/reid_flann.hpp (umbrella)|h:reid/reid_flann.hpp"
+  "reid/reid_flann.hpp (umbrella, adapter only)|h:reid/reid_flann.hpp"
+  "reid/reid.hpp + reid/reid_flann.hpp|h:reid/reid.hpp,reid/reid_flann.hpp"
   "SPS program, narrow headers (tests/consumer/main.cpp)|f:tests/consumer/main.cpp"
   "SPS program + synth (examples/custom_descriptor.cpp)|f:examples/custom_descriptor.cpp"
 )
@@ -53,8 +60,17 @@ for entry in "${units[@]}"; do
   spec="${entry#*|}"
   src="$work/u$i.cpp"
   case "$spec" in
-    h:*) printf '#include <%s>\nint main() { return 0; }\n' "${spec#h:}" > "$src" ;;
+    h:*)
+      : > "$src"
+      IFS=, read -r -a hs <<< "${spec#h:}"
+      for h in "${hs[@]}"; do printf '#include <%s>\n' "$h" >> "$src"; done
+      printf 'int main() { return 0; }\n' >> "$src"
+      ;;
     c:*) printf '%s\n' "${spec#c:}" > "$src" ;;
+    x:*)  # the umbrella reid.hpp minus the lines that include reid/<area>/
+      grep -v "#include \"reid/${spec#x:}/" "$here/include/reid/reid.hpp" > "$src"
+      printf 'int main() { return 0; }\n' >> "$src"
+      ;;
     f:*) src="$here/${spec#f:}" ;;
   esac
   best=""

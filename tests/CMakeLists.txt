@@ -164,7 +164,9 @@ endif()
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 
 # reid_eval end to end (outputs and command-line errors).
-if(TARGET reid_eval)
+if(TARGET reid_eval AND CMAKE_VERSION VERSION_LESS 3.19)
+  message(STATUS "reid: cli.reid_eval needs CMake 3.19 (string(JSON)); not run with ${CMAKE_VERSION}")
+elseif(TARGET reid_eval)
   add_test(NAME cli.reid_eval COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval>
                                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval.cmake)
   set_tests_properties(cli.reid_eval PROPERTIES LABELS cli TIMEOUT 300)

@@ -3,9 +3,9 @@
 #pragma once
 
 // The OpenCV adapters of reid (link reid::opencv): image conversions, ORB on local patches,
-// the OpenCV reference descriptors, the CMC plot.
-
-#include "reid/reid.hpp"
+// the OpenCV reference descriptors, the CMC plot. Only the adapters and what they need: include
+// reid/reid.hpp as well for the rest of reid, or better the narrow headers you use (each include of
+// reid/reid.hpp costs seconds of compile time; see benchmarks/README.md, "Compile time").
 
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
