@@ -40,6 +40,7 @@ set(reid_consumer_scenarios
     flann_only_via_package=flann_include_dir_comes_from_package_config
     missing_component=component_not_installed_names_the_option
     missing_flann_hint=missing_flann_names_debian_packages_and_option
+    missing_test_deps=missing_gtest_or_benchmark_names_package_and_option
     subdirectory=subproject_installs_nothing_of_reid)
 foreach(entry ${reid_consumer_scenarios})
   string(REPLACE "=" ";" kv "${entry}")

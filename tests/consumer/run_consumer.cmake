@@ -10,6 +10,8 @@
 #                            flann is reported missing, an unknown component is named
 #   missing_flann_hint       no FLANN visible: reid's configure and a consumer's find_package name
 #                            libflann-dev / liblz4-dev and -DREID_WITH_FLANN=OFF
+#   missing_test_deps        tests / benchmarks ON without GoogleTest / Google Benchmark: the message names the
+#                            Debian package and the option that turns them off
 #   subdirectory             add_subdirectory(reid) with opencv+flann opted in; installing the parent
 #                            installs nothing of reid
 cmake_minimum_required(VERSION 3.16)
@@ -125,6 +127,14 @@ elseif(SCENARIO STREQUAL "missing_flann_hint")
   run_fails("FLANN component needs FLANN's headers;libflann-dev"
             ${CMAKE_COMMAND} -S ${consumer_src} -B ${WORK}/consumer ${common} -DCMAKE_PREFIX_PATH=${WORK}/prefix
             -DREID_CONSUMER_MODE=find_package -DREID_CONSUMER_COMPONENTS=flann "${hide}")
+
+elseif(SCENARIO STREQUAL "missing_test_deps")
+  run_fails("GoogleTest, not found;libgtest-dev;-DREID_BUILD_TESTS=OFF"
+            ${CMAKE_COMMAND} -S ${REID_SOURCE} -B ${WORK}/no_gtest ${common} -DREID_BUILD_TESTS=ON -DREID_BUILD_EXAMPLES=OFF
+            -DREID_BUILD_BENCHMARKS=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON)
+  run_fails("Google Benchmark, not found;libbenchmark-dev;-DREID_BUILD_BENCHMARKS=OFF"
+            ${CMAKE_COMMAND} -S ${REID_SOURCE} -B ${WORK}/no_benchmark ${common} -DREID_BUILD_TESTS=OFF
+            -DREID_BUILD_EXAMPLES=OFF -DREID_BUILD_BENCHMARKS=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
 
 elseif(SCENARIO STREQUAL "subdirectory")
   consumer(sub "flann;opencv" -DREID_CONSUMER_MODE=subdirectory -DREID_SOURCE_DIR=${REID_SOURCE})
