@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Compile cost of reid's headers for a user: g++ -O2 wall time of one translation unit per row,
-# best of N runs, printed as the Markdown table of benchmarks/README.md ("Compile time").
+# best of N runs (and the CPU time, user + sys, of that run: less sensitive to a loaded machine), printed
+# as the Markdown table of benchmarks/README.md ("Compile time").
 #   benchmarks/compile_time.sh [RUNS]        (default 3; run it on an idle machine)
 # Environment: CXX (default g++), CXXFLAGS (default -std=c++17 -O2), EIGEN (default /usr/include/eigen3),
 # OPENCV (default /usr/include/opencv4). ccache is bypassed: the compiler is called directly.
@@ -40,7 +41,8 @@ units=(
   "reid/io/camera_xml.hpp|h:reid/io/camera_xml.hpp"
   "reid/synth/people.hpp|h:reid/synth/people.hpp"
   "reid/reid.hpp (umbrella)|h:reid/reid.hpp"
-  "reid/reid.hpp without synth/ (what the umbrella would cost without the demo generator)|x:synth"
+  "reid/reid.hpp without io/ (what the umbrella would cost without the file readers)|x:io"
+  "reid/reid.hpp + reid/synth/people.hpp (= reid/reid.hpp before the synth cut)|h:reid/reid.hpp,reid/synth/people.hpp"
   "reid/opencv/sift.hpp|h:reid/opencv/sift.hpp"
   "reid/reid_opencv.hpp (umbrella, adapters only)|h:reid/reid_opencv.hpp"
   "reid/reid.hpp + reid/reid_opencv.hpp|h:reid/reid.hpp,reid/reid_opencv.hpp"
@@ -51,9 +53,9 @@ units=(
   "SPS program + synth (examples/custom_descriptor.cpp)|f:examples/custom_descriptor.cpp"
 )
 
-now() { date +%s.%N; }
-echo "| translation unit | g++ -O2 wall time (s), best of $runs |"
-echo "|---|---|"
+echo "| translation unit | g++ -O2 wall time (s) | CPU time (s) |"
+echo "|---|---|---|"
+TIMEFORMAT='%R %U %S'
 i=0
 for entry in "${units[@]}"; do
   label="${entry%%|*}"
@@ -68,18 +70,21 @@ for entry in "${units[@]}"; do
       ;;
     c:*) printf '%s\n' "${spec#c:}" > "$src" ;;
     x:*)  # the umbrella reid.hpp minus the lines that include reid/<area>/
-      grep -v "#include \"reid/${spec#x:}/" "$here/include/reid/reid.hpp" > "$src"
+      grep -v -e "#include \"reid/${spec#x:}/" -e "#pragma once" "$here/include/reid/reid.hpp" > "$src"
       printf 'int main() { return 0; }\n' >> "$src"
       ;;
     f:*) src="$here/${spec#f:}" ;;
   esac
   best=""
+  cpu=""
   for ((r = 0; r < runs; ++r)); do
-    t0=$(now)
-    "$cxx" "${flags[@]}" "${inc[@]}" -c "$src" -o "$work/u$i.o"
-    t1=$(now)
-    t=$(echo "$t1 - $t0" | bc -l)
-    if [ -z "$best" ] || [ "$(echo "$t < $best" | bc -l)" = 1 ]; then best=$t; fi
+    { time "$cxx" "${flags[@]}" "${inc[@]}" -c "$src" -o "$work/u$i.o" 2> "$work/err"; } 2> "$work/time" ||
+      { cat "$work/err" >&2; exit 1; }
+    read -r real user sys < "$work/time"
+    if [ -z "$best" ] || [ "$(echo "$real < $best" | bc -l)" = 1 ]; then
+      best=$real
+      cpu=$(echo "$user + $sys" | bc -l)
+    fi
   done
   if [ -n "${TRACE:-}" ]; then
     mkdir -p "$TRACE"
@@ -87,6 +92,6 @@ for entry in "${units[@]}"; do
     mv "$TRACE/u$i.json" "$TRACE/$(echo "$label" | tr -c 'A-Za-z0-9_.\n' '_').json"
     rm -f "$TRACE/u$i.o"
   fi
-  printf '| %s | %.2f |\n' "$label" "$best"
+  printf '| %s | %.2f | %.2f |\n' "$label" "$best" "$cpu"
   i=$((i + 1))
 done

@@ -3,9 +3,11 @@
 #pragma once
 
 // Everything of reid that needs only Eigen: core types, our own descriptors, joint policies,
-// distances, the brute-force gallery, aggregators, the SPS pipeline, evaluation, the synthetic
-// data generator and the file readers. The OpenCV and FLANN adapters have their own umbrella
-// headers, reid/reid_opencv.hpp and reid/reid_flann.hpp, so a user of the core pays only for Eigen.
+// distances, the brute-force gallery, aggregators, the SPS pipeline, evaluation and the file
+// readers. Not the synthetic-people generator of the demo (reid/synth/people.hpp, about half of
+// this header's compile time on its own) nor the OpenCV and FLANN adapters (reid/reid_opencv.hpp,
+// reid/reid_flann.hpp). Every unit that includes this header pays seconds of compile time
+// (benchmarks/README.md, "Compile time"): a program is cheaper with the narrow headers it uses.
 
 #include "reid/core/assert.hpp"
 #include "reid/core/camera.hpp"
@@ -29,8 +31,6 @@
 
 #include "reid/eval/cmc.hpp"
 #include "reid/eval/report.hpp"
-
-#include "reid/synth/people.hpp"
 
 #include "reid/io/camera_xml.hpp"
 #include "reid/io/crops.hpp"

@@ -7,6 +7,7 @@
 #include "reid/reid.hpp"
 #include "reid/reid_flann.hpp"
 #include "reid/reid_opencv.hpp"
+#include "reid/synth/people.hpp"  // not part of reid/reid.hpp
 
 int odr_b_joint_count();
 float odr_b_distance();
