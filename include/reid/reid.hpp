@@ -4,8 +4,8 @@
 
 // Everything of reid that needs only Eigen: core types, our own descriptors, joint policies,
 // distances, the brute-force gallery, aggregators, the SPS pipeline, evaluation and the file
-// readers. Not the synthetic-people generator of the demo (reid/synth/people.hpp, about half of
-// this header's compile time on its own) nor the OpenCV and FLANN adapters (reid/reid_opencv.hpp,
+// readers. Not the synthetic-people generator of the demo (reid/synth/people.hpp: 1.2 s of the
+// 4.7 s this header cost with it) nor the OpenCV and FLANN adapters (reid/reid_opencv.hpp,
 // reid/reid_flann.hpp). Every unit that includes this header pays seconds of compile time
 // (benchmarks/README.md, "Compile time"): a program is cheaper with the narrow headers it uses.
 
