@@ -287,10 +287,10 @@ struct Method {
 using AnyMethod = std::variant<
     Method<Sps<reid::Sift, reid::TrackedJoints>>, Method<Sps<reid::Sift, reid::NoHandsFeet<reid::TrackedJoints>>>,
     Method<Sps<reid::Sift, reid::AllJoints>>, Method<Sps<reid::Sift, reid::NoHandsFeet<reid::AllJoints>>>,
-    Method<Sps<reid::cv_adapter::Orb, reid::TrackedJoints>>,
-    Method<Sps<reid::cv_adapter::Orb, reid::NoHandsFeet<reid::TrackedJoints>>>,
-    Method<Sps<reid::cv_adapter::Orb, reid::AllJoints>>,
-    Method<Sps<reid::cv_adapter::Orb, reid::NoHandsFeet<reid::AllJoints>>>>;
+    Method<Sps<reid::opencv::Orb, reid::TrackedJoints>>,
+    Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::TrackedJoints>>>,
+    Method<Sps<reid::opencv::Orb, reid::AllJoints>>,
+    Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::AllJoints>>>>;
 
 template <class M>
 AnyMethod make_named(const std::string& name) {
@@ -302,7 +302,7 @@ AnyMethod make_named(const std::string& name) {
 /// The one place where a run-time name picks a compile-time pipeline.
 AnyMethod make_method(const std::string& name) {
   using namespace reid;
-  using cv_adapter::Orb;
+  using reid::opencv::Orb;
   if (name == "sps-sift") return make_named<Method<Sps<Sift, TrackedJoints>>>(name);
   if (name == "sps-sift-nhf") return make_named<Method<Sps<Sift, NoHandsFeet<TrackedJoints>>>>(name);
   if (name == "sps-sift-aj") return make_named<Method<Sps<Sift, AllJoints>>>(name);
@@ -440,13 +440,13 @@ int main(int argc, char** argv) {
     if (!o.json.empty()) reid::eval::write_json(o.json, all);
     if (!o.csv.empty()) reid::eval::write_csv(o.csv, all);
     if (!o.plot.empty()) {
-      reid::cv_adapter::PlotSetting ps;
+      reid::opencv::PlotSetting ps;
       ps.title = "CMC, " + std::string(o.demo ? "built-in demo" : o.datasets.front());
       // One figure for all: label each curve with its dataset when there are several.
       auto labelled = all;
       if (o.datasets.size() > 1)
         for (auto& r : labelled) r.method += " (" + r.dataset + ")";
-      reid::cv_adapter::write_cmc_plot(o.plot, labelled, ps);
+      reid::opencv::write_cmc_plot(o.plot, labelled, ps);
     }
   } catch (const std::exception& e) {
     std::cerr << "reid_eval: " << e.what() << "\n";

@@ -12,6 +12,8 @@ namespace reid {
 
 /// A pinhole colour camera with the rigid transform from the depth camera frame into it.
 /// Distortion is assumed corrected upstream (Kinect drivers deliver registered images).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct PinholeCamera {
   float fx = 525.f, fy = 525.f;     ///< focal lengths, pixels
   float cx = 319.5f, cy = 239.5f;   ///< principal point, pixels

@@ -9,6 +9,7 @@ namespace reid {
 
 /// Error raised at I/O boundaries only (dataset readers, file writers, command lines).
 /// The message always names the file, the line (0 when not line-based) and what was wrong.
+/// Thread safety: immutable once thrown; safe to read from any thread.
 class Error : public std::runtime_error {
  public:
   Error(std::string file, std::size_t line, const std::string& what)

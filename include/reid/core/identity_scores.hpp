@@ -20,6 +20,8 @@ using IdentityId = std::int64_t;
 /// (smaller is better; +infinity when the identity has no comparable signature). This is what
 /// galleries return and aggregators and the evaluation consume. A plain value type; `clear()`
 /// keeps the capacity, so a reused object does not allocate in the steady state.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct IdentityScores {
   Status status = Status::kOk;
   std::vector<IdentityId> ids;

@@ -8,6 +8,8 @@
 namespace reid {
 
 /// A set of joints, one bit per joint index (joint sets have at most 32 joints).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 class JointMask {
  public:
   constexpr JointMask() noexcept = default;

@@ -14,6 +14,8 @@ namespace reid {
 /// What a joint policy decides for one frame: for every joint j of the signature, the joint
 /// whose descriptor fills row j (`source[j]`, -1 = no row). `describe` is the set of joints
 /// at which a descriptor must be computed. A plain value type (no allocation).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct JointPlan {
   std::array<int, kMaxJoints> source{};
   JointMask rows;      ///< joints that get a row in the signature

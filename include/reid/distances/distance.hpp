@@ -22,6 +22,7 @@ namespace reid {
 /// Euclidean distance, SPS Eq. 5, for real-valued (float) descriptors.
 /// `row` returns the squared L2 distance of two rows; `finish` turns the sum over the compared
 /// joints into the distance, normalised per compared joint: sqrt(sum / joints).
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
 struct Euclidean {
   using value_type = float;
   static constexpr std::string_view kName = "euclidean";
@@ -36,6 +37,7 @@ struct Euclidean {
 
 /// Hamming distance, SPS Eq. 6, for binary descriptors packed 8 bits per std::uint8_t.
 /// `row` counts differing bits with popcount; `finish` divides by the compared joints.
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
 struct Hamming {
   using value_type = std::uint8_t;
   static constexpr std::string_view kName = "hamming";

@@ -22,6 +22,8 @@ namespace reid::eval {
 /// One probe (a single frame, or a whole sequence after an aggregator) ranked against the
 /// gallery: its ground-truth identity and its per-identity scores (smaller is better).
 /// `scores.ids` are expected to be unique, as `Gallery::match` and the aggregators give them.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct Query {
   IdentityId truth = -1;
   IdentityScores scores;
@@ -34,6 +36,8 @@ enum class Averaging {
 };
 
 /// A CMC curve and its summary numbers. All rates are fractions in [0, 1] (not percentages).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct Cmc {
   /// curve[k-1] = recognition rate at rank k, k = 1..N, N = gallery identities; the fraction
   /// of probes whose true identity is among the k best-scored identities.
@@ -140,6 +144,8 @@ namespace reid::eval {
 
 /// One evaluated method on one dataset, as reported in SPS Table I. Rates are fractions in
 /// [0, 1]; timings are milliseconds per frame.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct MethodResult {
   std::string method, dataset;
   Cmc cmc;            ///< single-frame CMC, averaged per subject

@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // JSON and CSV reports of evaluated methods (one entry per method, as in SPS Table I).
 // Rates are written as fractions in [0, 1]; numbers are locale-independent and written with
 // the shortest digits that read back to the same double; NaN and infinities become JSON null

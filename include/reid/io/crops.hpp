@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // Person-crop data sets as the PETA copy names them: CAVIAR4REID (D. S. Cheng et al., BMVC 2011)
 // and VIPeR (D. Gray et al., PETS 2007): file-name parsers and readers of the folders' manifest.csv.
 
@@ -19,6 +22,8 @@
 namespace reid::io {
 
 /// A CAVIAR4REID crop named PPPP_III.jpg.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct CaviarCrop {
   int person = 0;  ///< PPPP, 1..72 in the data set
   int index = 0;   ///< III, 1..20
@@ -28,6 +33,8 @@ struct CaviarCrop {
 };
 
 /// A VIPeR crop named PPP_AAA_C.bmp (AAA has 1 to 3 digits: 0, 45, 90, 135, 180, 315).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct ViperCrop {
   int person = 0;     ///< PPP, the original VIPeR person number (0..873, not contiguous)
   int angle_deg = 0;  ///< viewpoint angle of the original file name, 0..359
@@ -83,6 +90,8 @@ namespace detail {
 }
 
 /// One row of caviar4reid/manifest.csv.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct CaviarEntry {
   std::string file;           ///< relative to the folder, e.g. "images/0001_001.jpg"
   CaviarCrop crop;            ///< person_id, image_index, view_assumed (checked against the file name)
@@ -91,6 +100,8 @@ struct CaviarEntry {
 };
 
 /// One row of viper/manifest.csv.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct ViperEntry {
   std::string file;           ///< relative to the folder, e.g. "images/000_45_1.bmp"
   ViperCrop crop;             ///< person_id, cam, viewpoint_angle_deg (checked against the file name)

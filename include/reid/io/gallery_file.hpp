@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // Saving and loading an enrolled Gallery as a "REIDGAL1" file: the format, its header and the
 // bounded reading are in io/gallery_format.hpp (included here); this header adds the Gallery
 // types: serialize_gallery / write_gallery / save_gallery and parse_gallery / read_gallery /

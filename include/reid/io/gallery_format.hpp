@@ -63,6 +63,8 @@ enum class GalleryElement : std::uint8_t { kF32 = 1, kU8 = 2 };
 
 /// What a gallery file's header says (inspect_gallery reads it without knowing the types).
 /// A plain value.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct GalleryFileInfo {
   std::uint32_t version = 0;
   std::string descriptor;
@@ -135,6 +137,8 @@ inline constexpr std::size_t kMaxGalleryHeaderBytes = 8 + 4 + 3 * (2 + 255) + 1 
 
 /// Smallest and largest file a header allows: every signature has its id, its mask and one to
 /// JS::kCount rows (saturated at the largest std::uint64_t).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct GallerySizeBounds {
   std::uint64_t min = 0, max = 0;
 };

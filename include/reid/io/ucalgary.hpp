@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // UCalgary "Normal & Abnormal Gait" readers (P. Kozlow, N. Abid, S. Yanushkevich, IEEE SSCI 2017):
 // the Kinect v2 GeometricPositions CSV files and their names.
 
@@ -27,6 +30,8 @@ inline constexpr std::array<std::string_view, kUCalgaryExtras> kUCalgaryExtraNam
     "SholdD", "LSHD", "RSHD", "HIPD", "LWristSpineD", "RWristSpineD", "ShoulDX", "HipDX"};
 
 /// One row (frame) of a GeometricPositions file.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UCalgaryFrame {
   Skeleton<UCalgary18> skeleton;                ///< 18 joints, metres, reid camera frame (y down)
   std::array<float, kUCalgaryExtras> extras{};  ///< the derived distances, in kUCalgaryExtraNames order
@@ -43,6 +48,8 @@ enum class UCalgaryCondition {
 enum class Gender { kMale, kFemale };
 
 /// What a file name "subjectN_Seq_K_Gen_<M|F>_GeometricPositions_<N|AR|AL|OA>.csv" says.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UCalgaryRun {
   int subject = 0;  ///< N (1..28 in the dataset)
   int run = 0;      ///< K, the sequence / run number (1..7)

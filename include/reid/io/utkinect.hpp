@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // UTKinect-Action3D readers (L. Xia, C.-C. Chen, J. K. Aggarwal, CVPR-W 2012): the joint files
 // joints_sXX_eYY.txt and the action labels actionLabel.txt / actionLabel_modified.txt.
 
@@ -21,12 +24,16 @@
 namespace reid::io {
 
 /// One row of a UTKinect joint file.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UtkFrame {
   int frame = 0;                ///< RGB/depth frame id of column 1 (not contiguous; may repeat)
   Skeleton<KinectV1> skeleton;  ///< 20 joints, metres, reid camera frame (see read_utkinect_joints)
 };
 
 /// Subject and session of a joint file name.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UtkSequence {
   int subject = 0;  ///< sXX
   int session = 0;  ///< eYY (the dataset's two recordings per subject)
@@ -37,6 +44,8 @@ struct UtkSequence {
 
 /// One labelled action of a sequence. start/end are frame ids as in column 1 of the joint file,
 /// empty where the label file says NaN (one such entry exists: s10_e02 carry).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UtkAction {
   std::string name;  ///< walk, sitDown, standUp, pickUp, carry, throw, push, pull, waveHands, clapHands
   std::optional<int> start;
@@ -44,6 +53,8 @@ struct UtkAction {
 };
 
 /// The labels of one "sXX_eYY" block of actionLabel.txt, in file order.
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct UtkLabels {
   UtkSequence sequence;
   std::vector<UtkAction> actions;

@@ -16,6 +16,7 @@ namespace reid {
 
 /// TJ (SPS Sec. II-C1, Eq. 3): a row for every joint that is tracked in this frame and has a
 /// usable keypoint. Two TJ signatures are compared on the joints present in both.
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
 struct TrackedJoints {
   static constexpr std::string_view kName = "tj";
   template <class JS>
@@ -32,6 +33,7 @@ struct TrackedJoints {
 /// AJ (SPS Sec. II-C2, Eq. 4): a row for every joint with a usable keypoint, tracked or not;
 /// the row of a joint that is not tracked is the descriptor at its symmetric joint when that
 /// one is tracked (symmetric-joint substitution).
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
 struct AllJoints {
   static constexpr std::string_view kName = "aj";
   template <class JS>
@@ -55,6 +57,7 @@ struct AllJoints {
 
 /// NHF (SPS Sec. III-A): the base policy without the hands-and-feet joints (wrists, hands,
 /// ankles and feet), which trackers misplace most. Composes with TJ or AJ.
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
 template <class Base = TrackedJoints>
 struct NoHandsFeet {
   static constexpr std::string_view kName = "nhf";

@@ -48,6 +48,8 @@ namespace reid::opencv {
 
 /// The cv::cvtColor codes that turn a pixel format into grey and into the BGR order OpenCV
 /// expects (-1: no conversion; grey stays grey for to_bgr).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct CvColourCodes {
   int to_gray = -1, to_bgr = -1;
 };

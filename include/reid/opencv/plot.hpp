@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // OpenCV adapter: the CMC figure (SPS Figs. 3, 6, 7) as a PNG. One coloured curve per method,
 // recognition rate in percent against rank, the nAUC of each method in brackets in the legend.
 
@@ -25,6 +28,8 @@ namespace reid::opencv {
 
 /// Layout of the CMC figure. Plain data; the plot functions share no state, so they are safe
 /// to call concurrently (on different output files).
+/// Thread safety: a plain value type; const members may be used from several threads at once,
+/// changing one needs exclusive access.
 struct PlotSetting {
   int width = 800, height = 600;  ///< image size in pixels (at least kMinWidth x kMinHeight)
   std::string title = "CMC";

@@ -2,6 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: the functions here keep no shared state; calls on different objects or files may
+// run on several threads at once.
+
 // OpenCV adapter of reid::Sift: the cv::KeyPoint that corresponds to what the policy
 // computes. OpenCV's own SIFT as a reference policy (tests, benchmarks) is in
 // reid/opencv/reference/sift.hpp, which this header still includes for existing code.

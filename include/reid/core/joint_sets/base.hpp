@@ -2,6 +2,8 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+// Thread safety: joint sets are compile-time constant tables, safe everywhere.
+
 // The vocabulary every joint set shares: joint states and links. The joint-set contract is
 // documented in reid/core/joint_set.hpp, which includes every joint set.
 
