@@ -2,14 +2,15 @@
 // Copyright (c) 2026 the reid developers
 
 // Matching one probe against galleries of 100, 1,000 and 10,000 signatures: brute force
-// (reid::Gallery) against FLANN (reid::flann_adapter::FlannGallery).
+// (reid::Gallery) against FLANN (reid::flann::FlannGallery).
 // Float rows are SIFT-like: 20 joints x 128 dims, non-negative, identities as clusters.
 // Binary rows are ORB-like: 20 joints x 32 bytes, each identity a centre with bits flipped.
 // Ten signatures per identity. Index building is not timed in match/...; it has its own
 // index_build/... entries. Counters:
 //   agree = share of probes whose best identity equals brute force's,
 //   rank1 = share whose best identity is the probe's own,
-// both measured before the timed loop.
+// both measured before the timed loop. match_into/... match into one reused IdentityScores (the
+// overload that allocates nothing of reid's in the steady state).
 
 #include <optional>
 #include <benchmark/benchmark.h>
@@ -102,7 +103,7 @@ struct Dataset {
 };
 
 template <class T>
-using FlannSetting = typename reid::flann_adapter::FlannGallery<T, JS>::Setting;
+using FlannSetting = typename reid::flann::FlannGallery<T, JS>::Setting;
 
 template <class T>
 FlannSetting<T> setting(bool exact, int checks) {
@@ -162,15 +163,38 @@ void bench_match(benchmark::State& state, const std::string& key, G prototype) {
   state.counters["signatures"] = n;
 }
 
+/// As bench_match, into one reused IdentityScores (the allocation-free overload).
+template <class G>
+void bench_match_into(benchmark::State& state, const std::string& key, G prototype) {
+  using T = typename G::signature_type::value_type;
+  const int n = static_cast<int>(state.range(0));
+  const Dataset<T>& d = Dataset<T>::get(n);
+  const G& g = cached_gallery(n, key, prototype);
+  reid::IdentityScores s;
+  std::vector<std::optional<reid::IdentityId>> best;
+  for (const auto& p : d.probes) {
+    (void)g.match(p, s);
+    best.push_back(s.best());
+  }
+  std::size_t p = 0;
+  for (auto _ : state) {
+    (void)g.match(d.probes[p], s);
+    benchmark::DoNotOptimize(s.scores.data());
+    p = (p + 1) % d.probes.size();
+  }
+  add_accuracy(state, d, best);
+  state.counters["signatures"] = n;
+}
+
 template <class T>
 void bench_build(benchmark::State& state, FlannSetting<T> s) {
   const int n = static_cast<int>(state.range(0));
   const Dataset<T>& d = Dataset<T>::get(n);
-  reid::flann_adapter::FlannGallery<T, JS> g(s);
+  reid::flann::FlannGallery<T, JS> g(s);
   fill(g, d);
   for (auto _ : state) {
     state.PauseTiming();
-    reid::flann_adapter::FlannGallery<T, JS> fresh = g;  // a copy has no index yet
+    reid::flann::FlannGallery<T, JS> fresh = g;  // a copy has no index yet
     state.ResumeTiming();
     fresh.build();
     benchmark::DoNotOptimize(&fresh);
@@ -179,9 +203,9 @@ void bench_build(benchmark::State& state, FlannSetting<T> s) {
 }
 
 using FloatBrute = reid::Gallery<float, JS>;
-using FloatFlann = reid::flann_adapter::FlannGallery<float, JS>;
+using FloatFlann = reid::flann::FlannGallery<float, JS>;
 using BinBrute = reid::Gallery<std::uint8_t, JS>;
-using BinFlann = reid::flann_adapter::FlannGallery<std::uint8_t, JS>;
+using BinFlann = reid::flann::FlannGallery<std::uint8_t, JS>;
 
 const int kRegistered = [] {
   auto sizes = [](benchmark::internal::Benchmark* b) {
@@ -197,6 +221,14 @@ const int kRegistered = [] {
                                      BinFlann(setting<std::uint8_t>(false, 0))));
   sizes(benchmark::RegisterBenchmark("match_binary/flann-hc-checks256", bench_match<BinFlann>, "hc256",
                                      BinFlann(setting<std::uint8_t>(false, 256))));
+  sizes(benchmark::RegisterBenchmark("match_into/reid-bruteforce", bench_match_into<FloatBrute>, "brute",
+                                     FloatBrute{}));
+  sizes(benchmark::RegisterBenchmark("match_into/flann-kdtree", bench_match_into<FloatFlann>, "kdtree",
+                                     FloatFlann(setting<float>(false, 0))));
+  sizes(benchmark::RegisterBenchmark("match_into/flann-exact", bench_match_into<FloatFlann>, "exact",
+                                     FloatFlann(setting<float>(true, 0))));
+  sizes(benchmark::RegisterBenchmark("match_into_binary/flann-hc", bench_match_into<BinFlann>, "hc",
+                                     BinFlann(setting<std::uint8_t>(false, 0))));
   sizes(benchmark::RegisterBenchmark("index_build/flann-kdtree", bench_build<float>, setting<float>(false, 0)));
   sizes(
       benchmark::RegisterBenchmark("index_build/flann-hc", bench_build<std::uint8_t>, setting<std::uint8_t>(false, 0)));

@@ -1,20 +1,50 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// reid::flann_adapter::FlannGallery against the brute-force oracle reid::Gallery.
+// reid::flann::FlannGallery against the brute-force oracle reid::Gallery. This TU replaces the
+// global operator new to count the allocations of the calling thread (only while a
+// thread-local flag is set), to measure the steady state of match().
 
-#include <optional>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <new>
+#include <optional>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "reid/flann/flann_gallery.hpp"
 #include "reid/matching/gallery.hpp"
 #include "support/splitmix.hpp"
+
+namespace {
+thread_local bool t_counting = false;       // count this thread's allocations?
+thread_local std::size_t t_allocations = 0;  // counted so far
+}  // namespace
+
+// Out of line, so that g++ does not pair the inlined free() with the standard operator new
+// (-Wmismatched-new-delete): the replacements below do allocate with malloc.
+[[gnu::noinline]] void* counted_alloc(std::size_t n, std::size_t align) {
+  if (t_counting) ++t_allocations;
+  void* p = align == 0 ? std::malloc(n == 0 ? 1 : n) : std::aligned_alloc(align, (n / align + 1) * align);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+[[gnu::noinline]] void counted_free(void* p) noexcept { std::free(p); }
+
+void* operator new(std::size_t n) { return counted_alloc(n, 0); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
+void operator delete(void* p) noexcept { counted_free(p); }
+void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
 
 namespace {
 
@@ -23,7 +53,7 @@ using reid::IdentityId;
 using reid::IdentityScores;
 using reid::JointMask;
 using reid::Status;
-using reid::flann_adapter::FlannGallery;
+using reid::flann::FlannGallery;
 
 using Rng = reid::test::SplitMix64;
 
@@ -342,30 +372,65 @@ TEST(FlannGallery, BadInputIsRefusedWithAStatus) {
   EXPECT_EQ(h.match(data.sample(1, 1.0)).best(), 3);
 }
 
-TEST(FlannGallery, ConcurrentMatchesBuildOnceAndAgree) {
-  ClusteredData<float> data(30, 32, 12);
-  FlannGallery<float, JS> flann;
+/// Runs body(t) on `threads` threads released together (so that their first matches race for
+/// the lazy build) while this thread reads stats(); returns the largest probes_indexed seen.
+template <class G, class F>
+std::uint64_t run_together(const G& g, int threads, F body) {
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      ready.fetch_add(1);
+      while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
+      body(t);
+    });
+  while (ready.load() < threads) std::this_thread::yield();
+  go.store(true, std::memory_order_release);
+  std::uint64_t seen = 0;
+  for (int i = 0; i < 200; ++i) seen = std::max(seen, g.stats().probes_indexed);  // reads during the matches
+  for (auto& th : pool) th.join();
+  return seen;
+}
+
+TEST(FlannGallery, ConcurrentMatchesBuildTheIndexOnceLazilyAfterEachEnrolAndAgreeWithBruteForce) {
+  ClusteredData<float> data(31, 32, 12);
+  FlannGallery<float, JS> flann;  // approximate KD-trees
   reid::Gallery<float, JS> brute;
   for (int id = 0; id < 30; ++id)
     for (int k = 0; k < 3; ++k) enrol_both(flann, brute, id, data.sample(static_cast<std::size_t>(id), 5.0));
   std::vector<reid::Signature<float, JS>> probes;
   for (int p = 0; p < 8; ++p) probes.push_back(data.sample(static_cast<std::size_t>(p), 6.0));
-  std::vector<std::optional<IdentityId>> best(probes.size() * 4);
-  std::vector<std::thread> threads;
-  for (int t = 0; t < 4; ++t)
-    threads.emplace_back([&, t] {
-      for (std::size_t p = 0; p < probes.size(); ++p)
-        best[static_cast<std::size_t>(t) * probes.size() + p] = flann.match(probes[p]).best();
+  probes.push_back(data.sample(30, 6.0));  // identity 30, enrolled between the two rounds
+  constexpr int kThreads = 4;
+  std::vector<std::optional<IdentityId>> best(probes.size() * kThreads);
+  std::uint64_t matches = 0;
+
+  // No build(): the first matches of each round find no index and race to build it.
+  auto round = [&](std::size_t n_probes, std::uint64_t builds) {
+    const std::uint64_t seen = run_together(flann, kThreads, [&](int t) {
+      IdentityScores out;  // reused: the allocation-free overload
+      for (std::size_t p = 0; p < n_probes; ++p) {
+        EXPECT_EQ(flann.match(probes[p], out), Status::kOk);
+        best[static_cast<std::size_t>(t) * probes.size() + p] = out.best();
+      }
     });
-  for (auto& th : threads) th.join();
-  EXPECT_EQ(flann.stats().index_builds, 1u);
-  EXPECT_EQ(flann.stats().probes_indexed, 32u);
-  for (std::size_t p = 0; p < probes.size(); ++p)
-    for (int t = 0; t < 4; ++t)
-      EXPECT_EQ(best[static_cast<std::size_t>(t) * probes.size() + p], brute.match(probes[p]).best());
+    matches += kThreads * n_probes;
+    EXPECT_LE(seen, matches);
+    EXPECT_EQ(flann.stats().index_builds, builds);
+    EXPECT_EQ(flann.stats().probes_indexed, matches);
+    for (std::size_t p = 0; p < n_probes; ++p)
+      for (int t = 0; t < kThreads; ++t)
+        EXPECT_EQ(best[static_cast<std::size_t>(t) * probes.size() + p], brute.match(probes[p]).best())
+            << "probe " << p << ", thread " << t;
+  };
+  round(8, 1);
+  for (int k = 0; k < 3; ++k) enrol_both(flann, brute, 30, data.sample(30, 5.0));  // exclusive access
+  round(probes.size(), 2);
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(best[static_cast<std::size_t>(t) * probes.size() + 8], 30);
 }
 
-TEST(FlannGallery, CopiesAndMovesKeepTheSignaturesAndBuildTheirOwnIndex) {
+TEST(FlannGallery, CopiesBuildTheirOwnIndexAndMovesKeepTheBuiltOne) {
   ClusteredData<std::uint8_t> data(10, 32, 3);
   typename FlannGallery<std::uint8_t, JS>::Setting s;
   s.exact = true;
@@ -375,13 +440,181 @@ TEST(FlannGallery, CopiesAndMovesKeepTheSignaturesAndBuildTheirOwnIndex) {
   const auto q = data.sample(4, 0.15);
   const IdentityScores want = a.match(q);
   FlannGallery<std::uint8_t, JS> b = a;
+  EXPECT_EQ(b.stats().index_builds, 0u);
   expect_same_scores(b.match(q), want, 0.f);
+  EXPECT_EQ(b.stats().index_builds, 1u);
   FlannGallery<std::uint8_t, JS> c = std::move(b);
   expect_same_scores(c.match(q), want, 0.f);
+  EXPECT_EQ(c.stats().index_builds, 1u);  // the moved index, not a new one
+  EXPECT_EQ(c.stats().probes_indexed, 2u);
   FlannGallery<std::uint8_t, JS> d;
   d = c;
   expect_same_scores(d.match(q), want, 0.f);
   EXPECT_EQ(d.setting().knn, 100);
+  FlannGallery<std::uint8_t, JS> e;
+  e = std::move(d);
+  expect_same_scores(e.match(q), want, 0.f);
+  EXPECT_EQ(e.stats().index_builds, 1u);
+}
+
+TEST(FlannGallery, EnrolRefusesNonFiniteRowsAndKeepsTheGalleryAndItsIndex) {
+  ClusteredData<float> data(5, 8, 21);
+  typename FlannGallery<float, JS>::Setting s;
+  s.exact = true;
+  s.knn = 100;
+  FlannGallery<float, JS> flann(s);
+  reid::Gallery<float, JS> brute;
+  for (int id = 0; id < 5; ++id) enrol_both(flann, brute, id, data.sample(static_cast<std::size_t>(id), 1.0));
+  const auto probe = data.sample(2, 1.0);
+  expect_same_scores(flann.match(probe), brute.match(probe), 1e-5f);
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity()}) {
+    reid::Signature<float, JS> sig(8);
+    std::vector<float> row(8, 1.f);
+    for (int j = 0; j < JS::kCount; ++j) {
+      row[3] = j == 7 ? bad : 1.f;
+      sig.push_row(j, row.data());
+    }
+    EXPECT_EQ(flann.enrol(9, sig), Status::kNonFiniteDescriptor);
+  }
+  EXPECT_EQ(flann.size(), 5u);
+  EXPECT_EQ(flann.identities(), 5u);
+  expect_same_scores(flann.match(probe), brute.match(probe), 1e-5f);
+  EXPECT_EQ(flann.stats().index_builds, 1u);  // a refused signature does not drop the index
+}
+
+TEST(FlannGallery, MatchIntoAReusedResultEqualsAFreshMatchWhateverItHeldBefore) {
+  using Sig = reid::Signature<float, JS>;
+  ClusteredData<float> data(20, 8, 17);
+  typename FlannGallery<float, JS>::Setting s;
+  s.exact = true;
+  s.knn = 1000;
+  FlannGallery<float, JS> big(s), small(s), empty(s);
+  reid::Gallery<float, JS> brute_big, brute_small;
+  for (int id = 0; id < 20; ++id)
+    for (int k = 0; k < 2; ++k) enrol_both(big, brute_big, id, data.sample(static_cast<std::size_t>(id), 2.0));
+  for (int id = 0; id < 3; ++id) enrol_both(small, brute_small, 50 + id, data.sample(static_cast<std::size_t>(id), 2.0));
+  const auto full = data.sample(1, 2.5);
+  const auto partial = data.sample(2, 2.5, JointMask(0xf0fu));
+  IdentityScores out;
+  EXPECT_EQ(empty.match(full, out), Status::kEmptyGallery);
+  EXPECT_TRUE(out.ids.empty());
+  EXPECT_EQ(big.match(full, out), Status::kOk);
+  expect_same_scores(out, brute_big.match(full), 1e-5f);
+  EXPECT_EQ(small.match(partial, out), Status::kOk);  // fewer identities, brute-force fallback
+  expect_same_scores(out, brute_small.match(partial), 1e-5f);
+  EXPECT_EQ(small.match(Sig(4), out), Status::kNoUsableJoints);
+  EXPECT_EQ(out.ids.size(), 3u);
+  ClusteredData<float> other(1, 4, 1);
+  EXPECT_EQ(small.match(other.sample(0, 1.0), out), Status::kLengthMismatch);
+  EXPECT_EQ(big.match(full, out), Status::kOk);  // status reset after an error
+  expect_same_scores(out, brute_big.match(full), 1e-5f);
+  EXPECT_EQ(out.best(), big.match(full).best());
+}
+
+/// Allocations of this thread per match(probe, out) into a reused `out`, after a warm-up pass
+/// (which builds the index and grows the per-thread scratch and `out`).
+template <class G, class Sig>
+double allocations_per_match(const G& g, const std::vector<Sig>& probes) {
+  IdentityScores out;
+  for (const auto& p : probes) EXPECT_EQ(g.match(p, out), Status::kOk);
+  constexpr int kRounds = 5;
+  t_allocations = 0;
+  t_counting = true;
+  for (int r = 0; r < kRounds; ++r)
+    for (const auto& p : probes) (void)g.match(p, out);
+  t_counting = false;
+  return static_cast<double>(t_allocations) / static_cast<double>(kRounds * probes.size());
+}
+
+/// A gallery of 50 identities x 4 signatures and 10 probes (on `probe_mask`) for allocation counts.
+template <class T>
+struct AllocationCase {
+  ClusteredData<T> data{50, 32, 4242};
+  FlannGallery<T, JS> gallery;
+  std::vector<reid::Signature<T, JS>> probes;
+
+  AllocationCase(typename FlannGallery<T, JS>::Setting s, JointMask probe_mask, JointMask some_gallery_mask)
+      : gallery(s) {
+    const double noise = std::is_same_v<T, float> ? 10.0 : 0.1;
+    for (int id = 0; id < 50; ++id)
+      for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(gallery.enrol(id, data.sample(static_cast<std::size_t>(id), noise,
+                                                k == 0 ? some_gallery_mask : JointMask::first(JS::kCount))),
+                  Status::kOk);
+    for (int p = 0; p < 10; ++p) probes.push_back(data.sample(static_cast<std::size_t>(p), 1.5 * noise, probe_mask));
+  }
+};
+
+template <class T>
+typename FlannGallery<T, JS>::Setting alloc_setting(bool exact, int checks) {
+  typename FlannGallery<T, JS>::Setting s;
+  s.exact = exact;
+  s.checks = checks;
+  return s;
+}
+
+const JointMask kAll = JointMask::first(JS::kCount);
+
+TEST(FlannGallery, TheAllocationCounterSeesTheAllocationsOfAMatchReturningANewResult) {
+  AllocationCase<float> c(alloc_setting<float>(true, 32), kAll, kAll);
+  (void)c.gallery.match(c.probes[0]);
+  t_allocations = 0;
+  t_counting = true;
+  const IdentityScores fresh = c.gallery.match(c.probes[0]);
+  t_counting = false;
+  EXPECT_GE(t_allocations, 2u);  // its ids and its scores
+  EXPECT_EQ(fresh.ids.size(), 50u);
+}
+
+TEST(FlannGallery, MatchIntoAReusedResultAllocatesNothingInExactMode) {
+  AllocationCase<float> f(alloc_setting<float>(true, 32), kAll, kAll);
+  EXPECT_EQ(allocations_per_match(f.gallery, f.probes), 0.0);
+  AllocationCase<std::uint8_t> b(alloc_setting<std::uint8_t>(true, 32), kAll, kAll);
+  EXPECT_EQ(allocations_per_match(b.gallery, b.probes), 0.0);
+  EXPECT_EQ(f.gallery.stats().probes_fallback + b.gallery.stats().probes_fallback, 0u);
+}
+
+TEST(FlannGallery, MatchIntoAReusedResultAllocatesNothingThroughAKdTreeWithUnlimitedChecks) {
+  AllocationCase<float> f(alloc_setting<float>(false, 0), kAll, kAll);
+  EXPECT_EQ(allocations_per_match(f.gallery, f.probes), 0.0);
+  EXPECT_EQ(f.gallery.stats().probes_fallback, 0u);
+}
+
+TEST(FlannGallery, MatchIntoAReusedResultAllocatesNothingOnTheBruteForceFallbacks) {
+  // Probes that do not cover the index mask: the whole gallery by brute force.
+  AllocationCase<float> partial_probes(alloc_setting<float>(true, 32), JointMask(0xff0fu), kAll);
+  EXPECT_EQ(allocations_per_match(partial_probes.gallery, partial_probes.probes), 0.0);
+  EXPECT_EQ(partial_probes.gallery.stats().probes_indexed, 0u);
+  // Gallery signatures outside the index, compared with every indexed probe.
+  AllocationCase<std::uint8_t> partial_gallery(alloc_setting<std::uint8_t>(true, 32), kAll, JointMask(0x3ffu));
+  EXPECT_EQ(allocations_per_match(partial_gallery.gallery, partial_gallery.probes), 0.0);
+  EXPECT_EQ(partial_gallery.gallery.stats().fallback_signatures, 50u);
+  EXPECT_EQ(partial_gallery.gallery.stats().probes_fallback, 0u);
+}
+
+TEST(FlannGallery, ApproximateSearchesAllocateOnlyInsideFlannsBestBinFirstSearch) {
+  // FLANN 1.9's KD-tree search with limited checks allocates a branch heap (the object and its
+  // storage) and a visited-point bitset per query: three allocations, none of them reid's.
+  AllocationCase<float> kd(alloc_setting<float>(false, 32), kAll, kAll);
+  const double kd_per_match = allocations_per_match(kd.gallery, kd.probes);
+  RecordProperty("kdtree_allocations_per_match_x100", static_cast<int>(std::lround(kd_per_match * 100)));
+  EXPECT_LE(kd_per_match, 3.0);
+  // Hierarchical clustering allocates the same three plus one array per visited inner node.
+  AllocationCase<std::uint8_t> hc(alloc_setting<std::uint8_t>(false, 32), kAll, kAll);
+  const double hc_per_match = allocations_per_match(hc.gallery, hc.probes);
+  RecordProperty("hc_allocations_per_match_x100", static_cast<int>(std::lround(hc_per_match * 100)));
+  EXPECT_GE(hc_per_match, 3.0);
+  EXPECT_EQ(kd.gallery.stats().probes_fallback + hc.gallery.stats().probes_fallback, 0u);
+  std::printf("[ measured ] allocations per match: KD-tree (checks 32) %.2f, hierarchical clustering %.2f\n",
+              kd_per_match, hc_per_match);
+}
+
+TEST(FlannGallery, TheDeprecatedFlannAdapterNamespaceStillNamesTheGallery) {
+  static_assert(std::is_same_v<reid::flann_adapter::FlannGallery<float, JS>, reid::flann::FlannGallery<float, JS>>);
+  static_assert(std::is_same_v<reid::flann_adapter::FlannGalleryStats, reid::flann::FlannGalleryStats>);
+  reid::flann_adapter::FlannGallery<float, JS> g;
+  EXPECT_EQ(g.size(), 0u);
 }
 
 }  // namespace

@@ -4,9 +4,22 @@
 
 // FLANN adapter: a gallery whose nearest-neighbour search goes through a FLANN index
 // (SPS Sec. III-E: KD-trees with FLANN, about ten times faster than brute force).
+//
+// Virtual calls. reid's own code makes none; this header is where reid meets FLANN's virtual
+// interface, in exactly these places:
+//  - FlannGallery builds the index through ::flann::NNIndex::buildIndex() (virtual), once per
+//    (re)build, and destroys it through NNIndex's virtual destructor;
+//  - every probe that goes through the index makes one call of the virtual
+//    ::flann::NNIndex::findNeighbors();
+//  - FLANN then reports candidates through ::flann::ResultSet, an abstract class: our
+//    detail::KnnHits overrides its virtual full(), worstDist() and addPoint(), and FLANN calls
+//    them once per candidate it examines (a handful per visited leaf).
+// Brute-force fallbacks (partial probes, signatures outside the index) make no virtual call.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <flann/flann.hpp>
@@ -19,14 +32,18 @@
 #include <vector>
 
 #include "reid/core/error.hpp"
+#include "reid/core/identity_scores.hpp"
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/signature.hpp"
 #include "reid/distances/distance.hpp"
 #include "reid/matching/gallery.hpp"
 
-namespace reid::flann_adapter {
+/// The FLANN adapter (component reid::flann). Inside namespace reid, FLANN's own namespace is
+/// spelled ::flann.
+namespace reid::flann {
 
 /// How the FlannGallery answered: so you can see how often it fell back to brute force.
+/// A plain value (a snapshot returned by FlannGallery::stats()); no shared state.
 struct FlannGalleryStats {
   std::size_t indexed_signatures = 0;   ///< gallery signatures whose mask covers the index mask (in the index)
   std::size_t fallback_signatures = 0;  ///< the others: compared by brute force with every indexed probe
@@ -52,6 +69,82 @@ template <>
 struct flann_distance<Hamming> {
   using type = ::flann::HammingPopcnt<unsigned char>;  // bit count, the sum that Hamming::finish expects
 };
+
+/// One candidate FLANN reported: its distance and its row in the index.
+template <class D>
+struct KnnHit {
+  D dist;
+  std::size_t index;
+};
+
+/// The k nearest candidates FLANN reports, kept as a max-heap in caller-owned storage, so that
+/// a search allocates nothing of ours. Implements FLANN's abstract ::flann::ResultSet (FLANN
+/// calls these three virtual functions per examined candidate). The hits come out unordered:
+/// FlannGallery takes a minimum per identity and needs no order. Like FLANN's own result
+/// sets, a candidate no nearer than the current k-th is dropped.
+/// Thread safety: one object per search; not shared.
+template <class D>
+class KnnHits final : public ::flann::ResultSet<D> {
+ public:
+  /// Keeps at most `k` hits (k >= 1) in `storage`, which holds at least k elements.
+  KnnHits(KnnHit<D>* storage, std::size_t k) noexcept : hits_(storage), k_(k) {}
+
+  bool full() const override { return n_ == k_; }
+  D worstDist() const override { return n_ == k_ ? hits_[0].dist : std::numeric_limits<D>::max(); }
+  void addPoint(D dist, std::size_t index) override {
+    if (n_ < k_) {
+      hits_[n_++] = KnnHit<D>{dist, index};
+      std::push_heap(hits_, hits_ + n_, farther_last);
+    } else if (dist < hits_[0].dist) {
+      std::pop_heap(hits_, hits_ + n_, farther_last);
+      hits_[n_ - 1] = KnnHit<D>{dist, index};
+      std::push_heap(hits_, hits_ + n_, farther_last);
+    }
+  }
+
+  [[nodiscard]] std::size_t size() const noexcept { return n_; }
+  [[nodiscard]] const KnnHit<D>& operator[](std::size_t i) const noexcept { return hits_[i]; }
+
+ private:
+  static bool farther_last(const KnnHit<D>& a, const KnnHit<D>& b) noexcept { return a.dist < b.dist; }
+
+  KnnHit<D>* hits_;
+  std::size_t k_;
+  std::size_t n_ = 0;
+};
+
+/// Per-thread scratch of FlannGallery::match: the probe's packed vector and the hit buffer.
+/// Grown when a gallery needs more, never shrunk, so a thread's steady state allocates
+/// nothing; it lives until the thread exits (vector length x sizeof(T) + knn x 16 bytes).
+template <class T, class D>
+struct MatchScratch {
+  std::vector<T> query;
+  std::vector<KnnHit<D>> hits;
+};
+
+/// This thread's scratch for galleries of element type T and FLANN distance type D.
+template <class T, class D>
+[[nodiscard]] MatchScratch<T, D>& match_scratch() {
+  thread_local MatchScratch<T, D> scratch;
+  return scratch;
+}
+
+/// Counter shards of FlannGallery::stats(). Each thread increments the shard it was given
+/// when it first matched (threads take shards in turn), each shard on its own cache line, so
+/// concurrent matches do not contend on one counter (with more than kCounterShards threads,
+/// some share a shard: still exact, since the increments are atomic).
+inline constexpr std::size_t kCounterShards = 16;
+
+struct alignas(64) CounterShard {
+  std::atomic<std::uint64_t> probes_indexed{0}, probes_fallback{0}, fallback_pairs{0};
+};
+
+/// The shard of the calling thread (assigned on its first call: one atomic increment per thread).
+[[nodiscard]] inline std::size_t counter_shard() noexcept {
+  static std::atomic<std::size_t> next{0};
+  thread_local const std::size_t mine = next.fetch_add(1, std::memory_order_relaxed) % kCounterShards;
+  return mine;
+}
 
 }  // namespace detail
 
@@ -97,13 +190,27 @@ struct flann_distance<Hamming> {
 /// The binary defaults (branching 16, leaves of 16) were chosen on that data. FLANN's defaults
 /// (32, 100) gave 83 % at 1,000 signatures.
 ///
-/// Threads. The index is rebuilt lazily, on the first match after an enrol or remove (or on
-/// build()). match() is const and may run on several threads at once: a mutex guards the
-/// rebuild. enrol() and remove() must not run concurrently with match(), as for std containers.
-/// Bad input gives a Status (kLengthMismatch, kEmptyGallery, kNoUsableJoints). Nothing throws.
+/// Threads. Once the index is built, match() takes no lock: the built index is an immutable
+/// snapshot published through one atomic pointer (release on build, acquire on match, a plain
+/// load on x86), and the stats() counters are relaxed increments on a per-thread cache line.
+/// The index is still built lazily, on the first match after an enrol or remove, or on build():
+/// the first matches to find no index take a mutex, one of them builds, and the others wait for
+/// it (double-checked). match(), build(), stats() and the other const members may run
+/// concurrently on any number of threads. enrol(), remove(), assignment and moves need
+/// exclusive access (no concurrent match), as for std containers; they drop the index.
+/// Memory. match(probe, out) reuses `out` and a per-thread scratch (the packed probe and the
+/// hit buffer, grown but never shrunk), so in the steady state reid allocates nothing. FLANN's
+/// own search allocates nothing in exact mode and in a KD-tree with unlimited checks; its
+/// best-bin-first search (approximate KD-tree, hierarchical clustering) allocates a branch heap
+/// and a visited set per query (and hierarchical clustering an array per visited inner node):
+/// tests/test_flann.cpp counts them.
+/// Virtual calls: see the top of this header (NNIndex::findNeighbors per indexed probe).
+/// Bad input gives a Status (kLengthMismatch, kEmptyGallery, kNoUsableJoints,
+/// kNonFiniteDescriptor). Nothing throws except std::bad_alloc while building the index.
 template <class T, class JS, class Dist = typename reid::detail::default_distance<T>::type>
 class FlannGallery {
   using flann_dist = typename detail::flann_distance<Dist>::type;
+  using flann_result = typename flann_dist::ResultType;
   static_assert(std::is_same_v<typename Dist::value_type, T>,
                 "reid: the distance's value_type differs from the gallery's element type; Hamming needs std::uint8_t "
                 "rows, Euclidean float rows");
@@ -112,6 +219,7 @@ class FlannGallery {
   using signature_type = Signature<T, JS>;
   using distance_type = Dist;
 
+  /// The gallery's configuration: a plain value, fixed at construction.
   struct Setting {
     bool exact = false;  ///< exact search (see the class comment) instead of approximate
     int checks = 32;     ///< approximate mode: leaves FLANN visits per query (<= 0: unlimited)
@@ -127,8 +235,10 @@ class FlannGallery {
   explicit FlannGallery(Setting s, Dist d = Dist{})
       : setting_(s), store_(typename store_type::Setting{s.min_common_joints}, d) {}
 
-  /// A copy holds the same signatures; it builds its own index on first use.
+  /// A copy holds the same signatures; it builds its own index on first use and its counters
+  /// start at zero. Copying may run concurrently with matches on `o`.
   FlannGallery(const FlannGallery& o) : setting_(o.setting_), store_(o.store_) {}
+  /// Assignment needs exclusive access to this gallery; the index is built again on first use.
   FlannGallery& operator=(const FlannGallery& o) {
     if (this != &o) {
       setting_ = o.setting_;
@@ -137,104 +247,107 @@ class FlannGallery {
     }
     return *this;
   }
-  FlannGallery(FlannGallery&& o) noexcept : setting_(o.setting_), store_(std::move(o.store_)) { o.invalidate(); }
+  /// A move takes the built index and the counters along; `o` is left empty. Needs exclusive
+  /// access to both.
+  FlannGallery(FlannGallery&& o) noexcept : setting_(o.setting_), store_(std::move(o.store_)) { take(o); }
+  /// As the move constructor.
   FlannGallery& operator=(FlannGallery&& o) noexcept {
     if (this != &o) {
       setting_ = o.setting_;
       store_ = std::move(o.store_);
-      invalidate();
-      o.invalidate();
+      take(o);
     }
     return *this;
   }
   ~FlannGallery() = default;
 
   /// Adds a signature of identity `id` (the index is rebuilt on the next match). Refuses, as
-  /// reid::Gallery does, a row length other than the gallery's (kLengthMismatch) and an empty
-  /// signature (kNoUsableJoints).
+  /// reid::Gallery does, a row length other than the gallery's (kLengthMismatch), an empty
+  /// signature (kNoUsableJoints) and a row with NaN or infinite values (kNonFiniteDescriptor);
+  /// a refused signature leaves the gallery and its index unchanged. Needs exclusive access.
   [[nodiscard]] Status enrol(IdentityId id, signature_type sig) {
     const Status s = store_.enrol(id, std::move(sig));
     if (s == Status::kOk) invalidate();
     return s;
   }
 
-  /// Removes an identity and all its signatures; kUnknownIdentity when absent.
+  /// Removes an identity and all its signatures; kUnknownIdentity when absent. Needs
+  /// exclusive access.
   Status remove(IdentityId id) {
     const Status s = store_.remove(id);
     if (s == Status::kOk) invalidate();
     return s;
   }
 
-  /// Builds the index now, so that the next match does not pay for it.
-  void build() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (dirty_) rebuild();
-  }
+  /// Builds the index now (if it is not built), so that the next match does not pay for it.
+  /// Safe to call concurrently with match().
+  void build() const { (void)built(); }
 
   /// Per-identity nearest-neighbour distances of `probe`, ids in identity_ids() order.
   [[nodiscard]] IdentityScores match(const signature_type& probe) const {
     IdentityScores out;
-    out.ids = store_.identity_ids();
-    out.scores.assign(out.ids.size(), std::numeric_limits<float>::infinity());
-    if (store_.size() == 0) {
-      out.status = Status::kEmptyGallery;
-      return out;
-    }
-    if (probe.empty()) {
-      out.status = Status::kNoUsableJoints;
-      return out;
-    }
-    if (probe.dims() != store_.dims()) {
-      out.status = Status::kLengthMismatch;
-      return out;
-    }
-    build();
-    const JointMask m = index_mask();
-    if (!index_ || !covers(probe.mask(), m)) {
-      probes_fallback_.fetch_add(1, std::memory_order_relaxed);
-      fallback_pairs_.fetch_add(store_.size(), std::memory_order_relaxed);
-      return store_.match(probe);
-    }
-    probes_indexed_.fetch_add(1, std::memory_order_relaxed);
+    match(probe, out);
+    return out;
+  }
 
-    // The probe's vector on the index joints, laid out as the indexed rows.
-    std::vector<T> query(veclen_, T{});
-    pack(probe, m, query.data());
-    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, setting_.knn)), index_sig_.size());
-    std::vector<std::size_t> idx(k);
-    std::vector<typename flann_dist::ResultType> dist(k);
-    ::flann::Matrix<T> q(query.data(), 1, veclen_);
-    ::flann::Matrix<std::size_t> qi(idx.data(), 1, k);
-    ::flann::Matrix<typename flann_dist::ResultType> qd(dist.data(), 1, k);
-    int found = 0;
-    try {
-      found = index_->knnSearch(q, qi, qd, k, search_params());
-    } catch (...) {  // FLANN reports misuse by throwing; answer by brute force instead
-      return store_.match(probe);
+  /// The same into `out`, reusing its capacity and this thread's scratch: no allocation by
+  /// reid once `out` has held as many identities and this thread has matched against a
+  /// gallery this large (FLANN's approximate searches still allocate: see the class comment).
+  /// Returns out.status.
+  Status match(const signature_type& probe, IdentityScores& out) const {
+    out.status = Status::kOk;
+    const auto& ids = store_.identity_ids();
+    out.ids.assign(ids.begin(), ids.end());
+    out.scores.assign(ids.size(), std::numeric_limits<float>::infinity());
+    if (store_.size() == 0) return out.status = Status::kEmptyGallery;
+    if (probe.empty()) return out.status = Status::kNoUsableJoints;
+    if (probe.dims() != store_.dims()) return out.status = Status::kLengthMismatch;
+
+    const Built& b = built();
+    detail::CounterShard& counters = counters_[detail::counter_shard()];
+    const JointMask m = index_mask();
+    if (!b.nn || !covers(probe.mask(), m)) {
+      counters.probes_fallback.fetch_add(1, std::memory_order_relaxed);
+      counters.fallback_pairs.fetch_add(store_.size(), std::memory_order_relaxed);
+      return store_.match(probe, out);
     }
+    counters.probes_indexed.fetch_add(1, std::memory_order_relaxed);
+
+    // The probe's vector on the index joints, laid out as the indexed rows (zero padding).
+    auto& scratch = detail::match_scratch<T, flann_result>();
+    if (scratch.query.size() < b.veclen) scratch.query.resize(b.veclen);
+    if (scratch.hits.size() < b.k) scratch.hits.resize(b.k);
+    T* const query = scratch.query.data();
+    std::fill(pack(probe, m, query), query + b.veclen, T{});
+    detail::KnnHits<flann_result> hits(scratch.hits.data(), b.k);
+    try {
+      b.nn->findNeighbors(hits, query, b.search);  // FLANN's virtual search (NNIndex)
+    } catch (...) {  // FLANN's approximate searches allocate: on failure, answer by brute force
+      return store_.match(probe, out);
+    }
+
     const int n_mask = m.count();
     const Dist& d = store_.distance();
     const auto& sigs = store_.signatures();
-    for (int r = 0; r < found && static_cast<std::size_t>(r) < k; ++r) {
-      if (idx[static_cast<std::size_t>(r)] >= index_sig_.size()) continue;
-      const std::size_t s = index_sig_[idx[static_cast<std::size_t>(r)]];
+    for (std::size_t r = 0; r < hits.size(); ++r) {
+      if (hits[r].index >= b.row_sig.size()) continue;
+      const std::size_t s = b.row_sig[hits[r].index];
       float score;
       if ((probe.mask() & sigs[s].mask()) == m) {
-        score = n_mask < setting_.min_common_joints
-                    ? std::numeric_limits<float>::infinity()
-                    : d.finish(static_cast<float>(dist[static_cast<std::size_t>(r)]), n_mask);
+        score = n_mask < setting_.min_common_joints ? std::numeric_limits<float>::infinity()
+                                                    : d.finish(static_cast<float>(hits[r].dist), n_mask);
       } else {
         score = signature_distance(d, probe, sigs[s], setting_.min_common_joints);
       }
-      float& best = out.scores[owner_slot_[s]];
+      float& best = out.scores[b.owner_slot[s]];
       best = std::min(best, score);
     }
-    for (const std::size_t s : fallback_sig_) {
-      float& best = out.scores[owner_slot_[s]];
+    for (const std::size_t s : b.fallback_sig) {
+      float& best = out.scores[b.owner_slot[s]];
       best = std::min(best, signature_distance(d, probe, sigs[s], setting_.min_common_joints));
     }
-    fallback_pairs_.fetch_add(fallback_sig_.size(), std::memory_order_relaxed);
-    return out;
+    counters.fallback_pairs.fetch_add(b.fallback_sig.size(), std::memory_order_relaxed);
+    return out.status;
   }
 
   [[nodiscard]] std::size_t identities() const noexcept { return store_.identities(); }
@@ -249,7 +362,9 @@ class FlannGallery {
   /// The joints the index holds: Setting::index_mask restricted to the joint set.
   [[nodiscard]] JointMask index_mask() const noexcept { return setting_.index_mask & JointMask::first(JS::kCount); }
 
-  /// Counters so far; the signature counts describe the current gallery.
+  /// Counters so far; the signature counts describe the current gallery. Safe to call
+  /// concurrently with match(): each counter is exact, though a snapshot taken during matches
+  /// may count a probe in one counter and not yet in another.
   [[nodiscard]] FlannGalleryStats stats() const {
     FlannGalleryStats s;
     const JointMask m = index_mask();
@@ -260,15 +375,30 @@ class FlannGallery {
         ++s.fallback_signatures;
     }
     s.index_builds = index_builds_.load(std::memory_order_relaxed);
-    s.probes_indexed = probes_indexed_.load(std::memory_order_relaxed);
-    s.probes_fallback = probes_fallback_.load(std::memory_order_relaxed);
-    s.fallback_pairs = fallback_pairs_.load(std::memory_order_relaxed);
+    for (const auto& c : counters_) {
+      s.probes_indexed += c.probes_indexed.load(std::memory_order_relaxed);
+      s.probes_fallback += c.probes_fallback.load(std::memory_order_relaxed);
+      s.fallback_pairs += c.fallback_pairs.load(std::memory_order_relaxed);
+    }
     return s;
   }
 
  private:
   using store_type = Gallery<T, JS, Dist>;
-  using index_type = ::flann::Index<flann_dist>;
+  using nn_index = ::flann::NNIndex<flann_dist>;
+
+  /// An immutable built index: written once by the building thread before it is published,
+  /// only read afterwards.
+  struct Built {
+    std::unique_ptr<nn_index> nn;            // null: every probe goes through the brute force
+    std::vector<T> rows;                     // the indexed vectors; FLANN points into them
+    std::vector<std::size_t> row_sig;        // index row -> signature
+    std::vector<std::size_t> fallback_sig;   // signatures outside the index
+    std::vector<std::size_t> owner_slot;     // signature -> position in identity_ids()
+    std::size_t veclen = 0;                  // length of an indexed vector (padded)
+    std::size_t k = 0;                       // neighbours retrieved per probe
+    ::flann::SearchParams search;
+  };
 
   [[nodiscard]] static bool covers(JointMask have, JointMask need) noexcept { return (have & need) == need; }
 
@@ -280,7 +410,8 @@ class FlannGallery {
     return len;
   }
 
-  static void pack(const signature_type& sig, JointMask m, T* out) {
+  /// Writes the rows of `sig` on joints `m` one after the other into `out`; returns the end.
+  static T* pack(const signature_type& sig, JointMask m, T* out) {
     const auto dims = static_cast<std::size_t>(sig.dims());
     std::uint32_t bits = m.bits();
     while (bits) {
@@ -289,92 +420,127 @@ class FlannGallery {
       std::memcpy(out, sig.row(j), dims * sizeof(T));
       out += dims;
     }
+    return out;
   }
 
   /// Unlimited checks: FLANN's KD-tree then traverses fully. Hierarchical clustering has no
   /// "unlimited", so it gets every indexed point as its budget.
-  [[nodiscard]] ::flann::SearchParams search_params() const {
+  [[nodiscard]] ::flann::SearchParams search_params(std::size_t indexed) const {
     int checks = setting_.checks;
     if (checks <= 0) {
       if constexpr (std::is_same_v<T, float>)
         checks = ::flann::FLANN_CHECKS_UNLIMITED;
       else
-        checks = static_cast<int>(std::min<std::size_t>(index_sig_.size(), std::numeric_limits<int>::max()));
+        checks = static_cast<int>(std::min<std::size_t>(indexed, std::numeric_limits<int>::max()));
     }
     ::flann::SearchParams p(checks);
     p.cores = 1;
     return p;
   }
 
-  [[nodiscard]] ::flann::IndexParams index_params() const {
-    if (setting_.exact) return ::flann::LinearIndexParams();
+  /// The FLANN index for `data` (not yet built). The concrete classes are those
+  /// ::flann::Index would pick for the same parameters; holding the NNIndex directly lets a
+  /// search take our own result set.
+  [[nodiscard]] std::unique_ptr<nn_index> make_index(const ::flann::Matrix<T>& data) const {
+    if (setting_.exact)
+      return std::make_unique<::flann::LinearIndex<flann_dist>>(data, ::flann::LinearIndexParams(), flann_dist());
     if constexpr (std::is_same_v<T, float>) {
       // Unlimited checks traverse one tree fully; FLANN prints a warning for more trees.
-      return ::flann::KDTreeIndexParams(setting_.checks > 0 ? std::max(1, setting_.trees) : 1);
+      return std::make_unique<::flann::KDTreeIndex<flann_dist>>(
+          data, ::flann::KDTreeIndexParams(setting_.checks > 0 ? std::max(1, setting_.trees) : 1), flann_dist());
     } else {
-      return ::flann::HierarchicalClusteringIndexParams(std::max(2, setting_.branching), ::flann::FLANN_CENTERS_RANDOM,
-                                                        std::max(1, setting_.trees),
-                                                        std::max(1, setting_.leaf_max_size));
+      return std::make_unique<::flann::HierarchicalClusteringIndex<flann_dist>>(
+          data,
+          ::flann::HierarchicalClusteringIndexParams(std::max(2, setting_.branching), ::flann::FLANN_CENTERS_RANDOM,
+                                                     std::max(1, setting_.trees), std::max(1, setting_.leaf_max_size)),
+          flann_dist());
     }
   }
 
-  void invalidate() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    index_.reset();
-    dirty_ = true;
+  /// The published index, built first if there is none. Steady state: one acquire load.
+  [[nodiscard]] const Built& built() const {
+    if (const Built* b = published_.load(std::memory_order_acquire)) return *b;
+    std::lock_guard<std::mutex> lock(build_mutex_);
+    if (const Built* b = published_.load(std::memory_order_acquire)) return *b;  // another thread built it
+    owned_ = rebuild();
+    index_builds_.fetch_add(1, std::memory_order_relaxed);
+    published_.store(owned_.get(), std::memory_order_release);
+    return *owned_;
   }
 
-  /// Rebuilds the index from the stored signatures; called with mutex_ held.
-  void rebuild() const {
-    index_.reset();
-    index_rows_.clear();
-    index_sig_.clear();
-    fallback_sig_.clear();
+  /// Drops the index; callers have exclusive access (enrol, remove, assignment).
+  void invalidate() noexcept {
+    published_.store(nullptr, std::memory_order_relaxed);
+    owned_.reset();
+  }
+
+  /// Takes the index and counters of `o` (a move; exclusive access to both).
+  void take(FlannGallery& o) noexcept {
+    owned_ = std::move(o.owned_);
+    published_.store(o.published_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    o.published_.store(nullptr, std::memory_order_relaxed);
+    index_builds_.store(o.index_builds_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    for (std::size_t i = 0; i < detail::kCounterShards; ++i) {
+      auto& to = counters_[i];
+      auto& from = o.counters_[i];
+      to.probes_indexed.store(from.probes_indexed.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      to.probes_fallback.store(from.probes_fallback.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      to.fallback_pairs.store(from.fallback_pairs.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    }
+  }
+
+  /// A new index over the stored signatures.
+  [[nodiscard]] std::unique_ptr<Built> rebuild() const {
+    auto b = std::make_unique<Built>();
     const auto& sigs = store_.signatures();
     const auto& ids = store_.identity_ids();
     std::unordered_map<IdentityId, std::size_t> slot;
     for (std::size_t i = 0; i < ids.size(); ++i) slot.emplace(ids[i], i);
-    owner_slot_.resize(sigs.size());
-    for (std::size_t i = 0; i < sigs.size(); ++i) owner_slot_[i] = slot[store_.owner(i)];
+    b->owner_slot.resize(sigs.size());
+    for (std::size_t i = 0; i < sigs.size(); ++i) b->owner_slot[i] = slot[store_.owner(i)];
 
     const JointMask m = index_mask();
-    veclen_ = m.empty() ? 0 : vector_length(m);
+    b->veclen = m.empty() ? 0 : vector_length(m);
     for (std::size_t i = 0; i < sigs.size(); ++i) {
-      if (veclen_ > 0 && covers(sigs[i].mask(), m))
-        index_sig_.push_back(i);
+      if (b->veclen > 0 && covers(sigs[i].mask(), m))
+        b->row_sig.push_back(i);
       else
-        fallback_sig_.push_back(i);
+        b->fallback_sig.push_back(i);
     }
-    dirty_ = false;
-    index_builds_.fetch_add(1, std::memory_order_relaxed);
-    if (index_sig_.empty()) {
-      fallback_sig_.clear();  // no index: every probe goes through the whole-gallery brute force
-      return;
+    if (b->row_sig.empty()) {
+      b->fallback_sig.clear();  // no index: every probe goes through the whole-gallery brute force
+      return b;
     }
-    index_rows_.assign(index_sig_.size() * veclen_, T{});
-    for (std::size_t r = 0; r < index_sig_.size(); ++r) pack(sigs[index_sig_[r]], m, index_rows_.data() + r * veclen_);
+    const std::size_t n = b->row_sig.size();
+    b->k = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, setting_.knn)), n);
+    b->search = search_params(n);
+    b->rows.assign(n * b->veclen, T{});
+    for (std::size_t r = 0; r < n; ++r) pack(sigs[b->row_sig[r]], m, b->rows.data() + r * b->veclen);
     try {
-      ::flann::Matrix<T> data(index_rows_.data(), index_sig_.size(), veclen_);
-      auto index = std::make_unique<index_type>(data, index_params(), flann_dist());
-      index->buildIndex();
-      index_ = std::move(index);
+      auto nn = make_index(::flann::Matrix<T>(b->rows.data(), n, b->veclen));
+      nn->buildIndex();  // FLANN's virtual build (NNIndex)
+      b->nn = std::move(nn);
     } catch (...) {  // FLANN could not build: every probe goes through brute force
-      index_.reset();
+      b->nn.reset();
     }
+    return b;
   }
 
   Setting setting_;
   store_type store_{typename store_type::Setting{setting_.min_common_joints}};
 
-  mutable std::mutex mutex_;
-  mutable bool dirty_ = true;
-  mutable std::unique_ptr<index_type> index_;
-  mutable std::vector<T> index_rows_;              // the indexed vectors; FLANN points into them
-  mutable std::vector<std::size_t> index_sig_;     // index row -> signature
-  mutable std::vector<std::size_t> fallback_sig_;  // signatures outside the index
-  mutable std::vector<std::size_t> owner_slot_;    // signature -> position in identity_ids()
-  mutable std::size_t veclen_ = 0;
-  mutable std::atomic<std::uint64_t> index_builds_{0}, probes_indexed_{0}, probes_fallback_{0}, fallback_pairs_{0};
+  mutable std::atomic<const Built*> published_{nullptr};  // owned_.get() once built, else null
+  mutable std::unique_ptr<Built> owned_;                  // written under build_mutex_ before publication
+  mutable std::mutex build_mutex_;                        // taken only while no index is published
+  mutable std::atomic<std::uint64_t> index_builds_{0};
+  mutable std::array<detail::CounterShard, detail::kCounterShards> counters_{};
 };
 
-}  // namespace reid::flann_adapter
+}  // namespace reid::flann
+
+namespace reid {
+/// Deprecated: the FLANN adapter's namespace before namespaces followed folders. Use
+/// reid::flann; this alias keeps code written against reid::flann_adapter compiling and will be
+/// removed in a later release.
+namespace flann_adapter = flann;
+}  // namespace reid
