@@ -12,7 +12,6 @@
 // both measured before the timed loop. match_into/... match into one reused IdentityScores (the
 // overload that allocates nothing of reid's in the steady state).
 
-#include <optional>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -20,6 +19,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -133,7 +133,8 @@ G& cached_gallery(int n, const std::string& key, const G& prototype) {
 }
 
 template <class T>
-void add_accuracy(benchmark::State& state, const Dataset<T>& d, const std::vector<std::optional<reid::IdentityId>>& best) {
+void add_accuracy(benchmark::State& state, const Dataset<T>& d,
+                  const std::vector<std::optional<reid::IdentityId>>& best) {
   reid::Gallery<T, JS> brute;
   const auto& ref = cached_gallery(static_cast<int>(d.gallery.size()), "brute", brute);
   int agree = 0, rank1 = 0;
@@ -221,8 +222,8 @@ const int kRegistered = [] {
                                      BinFlann(setting<std::uint8_t>(false, 0))));
   sizes(benchmark::RegisterBenchmark("match_binary/flann-hc-checks256", bench_match<BinFlann>, "hc256",
                                      BinFlann(setting<std::uint8_t>(false, 256))));
-  sizes(benchmark::RegisterBenchmark("match_into/reid-bruteforce", bench_match_into<FloatBrute>, "brute",
-                                     FloatBrute{}));
+  sizes(
+      benchmark::RegisterBenchmark("match_into/reid-bruteforce", bench_match_into<FloatBrute>, "brute", FloatBrute{}));
   sizes(benchmark::RegisterBenchmark("match_into/flann-kdtree", bench_match_into<FloatFlann>, "kdtree",
                                      FloatFlann(setting<float>(false, 0))));
   sizes(benchmark::RegisterBenchmark("match_into/flann-exact", bench_match_into<FloatFlann>, "exact",

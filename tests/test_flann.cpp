@@ -25,19 +25,19 @@
 #include "support/splitmix.hpp"
 
 namespace {
-thread_local bool t_counting = false;       // count this thread's allocations?
+thread_local bool t_counting = false;        // count this thread's allocations?
 thread_local std::size_t t_allocations = 0;  // counted so far
 }  // namespace
 
 // Out of line, so that g++ does not pair the inlined free() with the standard operator new
 // (-Wmismatched-new-delete): the replacements below do allocate with malloc.
-[[gnu::noinline]] void* counted_alloc(std::size_t n, std::size_t align) {
+[[gnu::noinline]] static void* counted_alloc(std::size_t n, std::size_t align) {
   if (t_counting) ++t_allocations;
   void* p = align == 0 ? std::malloc(n == 0 ? 1 : n) : std::aligned_alloc(align, (n / align + 1) * align);
   if (!p) throw std::bad_alloc();
   return p;
 }
-[[gnu::noinline]] void counted_free(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] static void counted_free(void* p) noexcept { std::free(p); }
 
 void* operator new(std::size_t n) { return counted_alloc(n, 0); }
 void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
@@ -493,7 +493,8 @@ TEST(FlannGallery, MatchIntoAReusedResultEqualsAFreshMatchWhateverItHeldBefore) 
   reid::Gallery<float, JS> brute_big, brute_small;
   for (int id = 0; id < 20; ++id)
     for (int k = 0; k < 2; ++k) enrol_both(big, brute_big, id, data.sample(static_cast<std::size_t>(id), 2.0));
-  for (int id = 0; id < 3; ++id) enrol_both(small, brute_small, 50 + id, data.sample(static_cast<std::size_t>(id), 2.0));
+  for (int id = 0; id < 3; ++id)
+    enrol_both(small, brute_small, 50 + id, data.sample(static_cast<std::size_t>(id), 2.0));
   const auto full = data.sample(1, 2.5);
   const auto partial = data.sample(2, 2.5, JointMask(0xf0fu));
   IdentityScores out;

@@ -191,19 +191,22 @@ struct alignas(64) CounterShard {
 /// (32, 100) gave 83 % at 1,000 signatures.
 ///
 /// Threads. Once the index is built, match() takes no lock: the built index is an immutable
-/// snapshot published through one atomic pointer (release on build, acquire on match, a plain
-/// load on x86), and the stats() counters are relaxed increments on a per-thread cache line.
-/// The index is still built lazily, on the first match after an enrol or remove, or on build():
-/// the first matches to find no index take a mutex, one of them builds, and the others wait for
-/// it (double-checked). match(), build(), stats() and the other const members may run
-/// concurrently on any number of threads. enrol(), remove(), assignment and moves need
-/// exclusive access (no concurrent match), as for std containers; they drop the index.
+/// snapshot published through one atomic pointer (release store on build, acquire load on
+/// match: a plain load on x86), and the stats() counters are relaxed atomic increments on a
+/// cache line of the calling thread's own (16 shards, handed out in turn), so concurrent
+/// matches neither lock nor contend. The index is still built lazily, on the first match after
+/// an enrol or remove, or on build(): the first matches to find no index take a mutex, one of
+/// them builds and publishes, the others wait for it and use it (double-checked).
+/// match(), build(), stats() and the other const members may run concurrently on any number of
+/// threads. enrol(), remove(), assignment and moves need exclusive access (no concurrent match
+/// on either gallery), as for std containers; enrol, remove and assignment drop the index, a
+/// move takes it along.
 /// Memory. match(probe, out) reuses `out` and a per-thread scratch (the packed probe and the
 /// hit buffer, grown but never shrunk), so in the steady state reid allocates nothing. FLANN's
-/// own search allocates nothing in exact mode and in a KD-tree with unlimited checks; its
+/// own search allocates nothing in exact mode and in a KD-tree with unlimited checks. Its
 /// best-bin-first search (approximate KD-tree, hierarchical clustering) allocates a branch heap
-/// and a visited set per query (and hierarchical clustering an array per visited inner node):
-/// tests/test_flann.cpp counts them.
+/// (two allocations) and a visited-point bitset per query, and hierarchical clustering one more
+/// array per visited inner node: 3 and about 8 per match in tests/test_flann.cpp.
 /// Virtual calls: see the top of this header (NNIndex::findNeighbors per indexed probe).
 /// Bad input gives a Status (kLengthMismatch, kEmptyGallery, kNoUsableJoints,
 /// kNonFiniteDescriptor). Nothing throws except std::bad_alloc while building the index.
@@ -390,13 +393,13 @@ class FlannGallery {
   /// An immutable built index: written once by the building thread before it is published,
   /// only read afterwards.
   struct Built {
-    std::unique_ptr<nn_index> nn;            // null: every probe goes through the brute force
-    std::vector<T> rows;                     // the indexed vectors; FLANN points into them
-    std::vector<std::size_t> row_sig;        // index row -> signature
-    std::vector<std::size_t> fallback_sig;   // signatures outside the index
-    std::vector<std::size_t> owner_slot;     // signature -> position in identity_ids()
-    std::size_t veclen = 0;                  // length of an indexed vector (padded)
-    std::size_t k = 0;                       // neighbours retrieved per probe
+    std::unique_ptr<nn_index> nn;           // null: every probe goes through the brute force
+    std::vector<T> rows;                    // the indexed vectors; FLANN points into them
+    std::vector<std::size_t> row_sig;       // index row -> signature
+    std::vector<std::size_t> fallback_sig;  // signatures outside the index
+    std::vector<std::size_t> owner_slot;    // signature -> position in identity_ids()
+    std::size_t veclen = 0;                 // length of an indexed vector (padded)
+    std::size_t k = 0;                      // neighbours retrieved per probe
     ::flann::SearchParams search;
   };
 
