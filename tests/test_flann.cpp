@@ -430,6 +430,32 @@ TEST(FlannGallery, ConcurrentMatchesBuildTheIndexOnceLazilyAfterEachEnrolAndAgre
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(best[static_cast<std::size_t>(t) * probes.size() + 8], 30);
 }
 
+TEST(FlannGallery, AThreadThatFindsTheIndexBuiltByAnotherUsesItWithoutTheMutex) {
+  // Thread A builds the index lazily; thread B waits (through stats(), relaxed counters that
+  // synchronise nothing) until it is built and then matches: B reads the index through the
+  // published pointer alone, never through the mutex, so under ThreadSanitizer a publication
+  // without release/acquire would be reported as a race on the index.
+  ClusteredData<float> data(20, 16, 9);
+  FlannGallery<float, JS> flann;
+  reid::Gallery<float, JS> brute;
+  for (int id = 0; id < 20; ++id)
+    for (int k = 0; k < 3; ++k) enrol_both(flann, brute, id, data.sample(static_cast<std::size_t>(id), 4.0));
+  const auto probe = data.sample(7, 5.0);
+  std::optional<IdentityId> from_a, from_b;
+  std::thread b([&] {
+    while (flann.stats().index_builds == 0) std::this_thread::yield();
+    IdentityScores out;
+    (void)flann.match(probe, out);
+    from_b = out.best();
+  });
+  std::thread a([&] { from_a = flann.match(probe).best(); });
+  a.join();
+  b.join();
+  EXPECT_EQ(flann.stats().index_builds, 1u);
+  EXPECT_EQ(from_a, brute.match(probe).best());
+  EXPECT_EQ(from_b, from_a);
+}
+
 TEST(FlannGallery, CopiesBuildTheirOwnIndexAndMovesKeepTheBuiltOne) {
   ClusteredData<std::uint8_t> data(10, 32, 3);
   typename FlannGallery<std::uint8_t, JS>::Setting s;

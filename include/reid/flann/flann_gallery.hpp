@@ -466,9 +466,9 @@ class FlannGallery {
     std::lock_guard<std::mutex> lock(build_mutex_);
     if (const Built* b = published_.load(std::memory_order_acquire)) return *b;  // another thread built it
     owned_ = rebuild();
-    index_builds_.fetch_add(1, std::memory_order_relaxed);
     published_.store(owned_.get(), std::memory_order_release);
-    return *owned_;
+    index_builds_.fetch_add(1, std::memory_order_relaxed);  // after publishing: a thread that sees the count
+    return *owned_;                                         // usually finds the index without the mutex
   }
 
   /// Drops the index; callers have exclusive access (enrol, remove, assignment).
