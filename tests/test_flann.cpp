@@ -430,7 +430,7 @@ TEST(FlannGallery, ConcurrentMatchesBuildTheIndexOnceLazilyAfterEachEnrolAndAgre
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(best[static_cast<std::size_t>(t) * probes.size() + 8], 30);
 }
 
-TEST(FlannGallery, AThreadThatFindsTheIndexBuiltByAnotherUsesItWithoutTheMutex) {
+TEST(FlannGallery, ConcurrentMatchReadsAnIndexBuiltByAnotherThreadThroughThePublishedPointerAlone) {
   // Thread A builds the index lazily; thread B waits (through stats(), relaxed counters that
   // synchronise nothing) until it is built and then matches: B reads the index through the
   // published pointer alone, never through the mutex, so under ThreadSanitizer a publication
