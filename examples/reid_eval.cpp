@@ -380,7 +380,7 @@ reid::eval::MethodResult evaluate_with(const M& m, const SynthDataset& ds, const
 template <class M>
 reid::eval::MethodResult evaluate(const M& m, const SynthDataset& ds, const Options& o) {
   if (o.flann) {
-        using G = reid::flann_adapter::FlannGallery<typename M::Sig::value_type, JS, reid::default_distance_t<decltype(m.pipeline.descriptor)>>;
+        using G = reid::flann::FlannGallery<typename M::Sig::value_type, JS, reid::default_distance_t<decltype(m.pipeline.descriptor)>>;
     return evaluate_with(m, ds, o, [] { return G{}; });
   }
   return evaluate_with(m, ds, o, [&] { return m.pipeline.make_gallery(); });

@@ -25,7 +25,7 @@ int main() {
     skeleton.state[static_cast<std::size_t>(j)] = reid::JointState::kTracked;
   }
   const auto ex = pipeline.extract(image.view(), skeleton, reid::PinholeCamera{});
-  reid::flann_adapter::FlannGallery<float, reid::KinectV1> gallery;
+  reid::flann::FlannGallery<float, reid::KinectV1> gallery;
   if (!ex.ok() || gallery.enrol(1, ex.signature) != reid::Status::kOk) return 1;
   const reid::IdentityScores scores = gallery.match(ex.signature);
   const bool ok = scores.status == reid::Status::kOk && scores.ids.size() == 1 && scores.ids[0] == 1 &&
