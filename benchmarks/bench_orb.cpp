@@ -16,14 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "reid/core/camera.hpp"
 #include "reid/core/joint_set.hpp"
 #include "reid/core/skeleton.hpp"
 #include "reid/keypoints/skeleton_joints.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
-
-#include "bench_support.hpp"
 
 namespace {
 
@@ -69,8 +68,7 @@ const int kRegistered = [] {
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   // Scaling with the number of joints: one joint (the hip centre) instead of twenty.
-  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960/1joint", orb_extract<reid::opencv::OpenCvOrb>, 1280,
-                               960, 1)
+  benchmark::RegisterBenchmark("orb_extract/opencv/1280x960/1joint", orb_extract<reid::opencv::OpenCvOrb>, 1280, 960, 1)
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("orb_extract/reid/1280x960/1joint", orb_extract<reid::opencv::Orb>, 1280, 960, 1)

@@ -6,11 +6,10 @@
 //   build/benchmarks/bench_pipeline --benchmark_min_time=0.2
 #include <benchmark/benchmark.h>
 
-#include "support/allocation_counter.hpp"
-
 #include "reid/descriptors/sift.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "reid/synth/people.hpp"
+#include "support/allocation_counter.hpp"
 
 namespace {
 

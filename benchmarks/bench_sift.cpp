@@ -37,6 +37,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_support.hpp"
 #include "reid/core/camera.hpp"
 #include "reid/core/joint_set.hpp"
 #include "reid/core/skeleton.hpp"
@@ -44,8 +45,6 @@
 #include "reid/keypoints/skeleton_joints.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/sift.hpp"
-
-#include "bench_support.hpp"
 
 namespace {
 

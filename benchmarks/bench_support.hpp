@@ -6,11 +6,10 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "reid/core/joint_set.hpp"
 #include "reid/core/skeleton.hpp"

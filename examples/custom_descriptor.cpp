@@ -13,9 +13,11 @@
 
 /// 4x4x4 RGB histogram of the disc of radius r around the joint, L1-normalised.
 struct ColourHistogram {
-  using value_type = float;          // real rows -> Euclidean distance by default
-  static constexpr int dims = 64;    // elements per row
-  struct Setting { int bins = 4; };  // (fixed at 4 here; a Setting is where knobs go)
+  using value_type = float;        // real rows -> Euclidean distance by default
+  static constexpr int dims = 64;  // elements per row
+  struct Setting {
+    int bins = 4;
+  };  // (fixed at 4 here; a Setting is where knobs go)
   Setting setting;
 
   bool operator()(const reid::ImageView& img, const reid::Keypoint& kp, float* row) const {

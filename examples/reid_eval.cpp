@@ -49,9 +49,7 @@ using Source = reid::SkeletonJoints<JS>;
 template <class Desc, class JointPolicy>
 using Sps = reid::SpsPipeline<Source, Desc, reid::default_distance_t<Desc>, JointPolicy, reid::Vote>;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // ---- command line ------------------------------------------------------------------------------
 struct Options {
@@ -100,7 +98,8 @@ void usage(std::ostream& os) {
         "                      clustering for binary rows; approximate, as in the SPS paper's timings)\n"
         "  --json FILE, --csv FILE, --plot FILE.png write the results\n\n"
         "methods:\n";
-  for (const auto& [name, what] : method_list()) os << "  " << name << std::string(18 - std::min<std::size_t>(17, name.size()), ' ') << what << "\n";
+  for (const auto& [name, what] : method_list())
+    os << "  " << name << std::string(18 - std::min<std::size_t>(17, name.size()), ' ') << what << "\n";
 }
 
 [[noreturn]] void bad_args(const std::string& msg) {
@@ -113,7 +112,8 @@ long parse_int(const std::string& flag, const std::string& v, long lo, long hi) 
   errno = 0;
   const long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
-    bad_args(flag + " needs a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'");
+    bad_args(flag + " needs a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v +
+             "'");
   return x;
 }
 
@@ -174,7 +174,8 @@ Options parse(int argc, char** argv) {
   if (o.demo) o.datasets = {"synth:easy", "synth:hard"};
   if (o.methods.empty()) o.methods = {"sps-sift", "sps-sift-nhf", "sps-orb", "sps-orb-nhf"};
   for (const auto& m : o.methods) {
-    const bool known = std::any_of(method_list().begin(), method_list().end(), [&](const auto& e) { return e.first == m; });
+    const bool known =
+        std::any_of(method_list().begin(), method_list().end(), [&](const auto& e) { return e.first == m; });
     if (!known) bad_args("unknown method '" + m + "'");
   }
   return o;
@@ -191,9 +192,11 @@ class Progress {
     ++done_;
     if (!tty_ || total_ == 0) return;
     const int width = 30;
-    const int filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(done_) / static_cast<double>(total_));
+    const int filled =
+        static_cast<int>(static_cast<double>(width) * static_cast<double>(done_) / static_cast<double>(total_));
     std::fprintf(stderr, "\r%-28.28s [%.*s%*s] %3d%%", what_.c_str(), filled, "##############################",
-                 width - filled, "", static_cast<int>(100.0 * static_cast<double>(done_) / static_cast<double>(total_)));
+                 width - filled, "",
+                 static_cast<int>(100.0 * static_cast<double>(done_) / static_cast<double>(total_)));
     std::fflush(stderr);
   }
 
@@ -222,8 +225,12 @@ class SynthDataset {
   [[nodiscard]] int probe_frames(int) const { return gen_.setting().frames; }
   [[nodiscard]] reid::IdentityId gallery_identity(int id) const { return id; }
   [[nodiscard]] reid::IdentityId probe_identity(int seq) const { return seq; }
-  [[nodiscard]] FrameData gallery_frame(int id, int i) const { return convert(gen_.frame(id, reid::synth::SequenceKind::kGallery, i)); }
-  [[nodiscard]] FrameData probe_frame(int seq, int i) const { return convert(gen_.frame(seq, reid::synth::SequenceKind::kProbe, i)); }
+  [[nodiscard]] FrameData gallery_frame(int id, int i) const {
+    return convert(gen_.frame(id, reid::synth::SequenceKind::kGallery, i));
+  }
+  [[nodiscard]] FrameData probe_frame(int seq, int i) const {
+    return convert(gen_.frame(seq, reid::synth::SequenceKind::kProbe, i));
+  }
   [[nodiscard]] std::string describe() const {
     const auto& s = gen_.setting();
     std::ostringstream os;
@@ -242,7 +249,8 @@ class SynthDataset {
 SynthDataset open_dataset(const std::string& spec, const Options& o) {
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon), path = colon == std::string::npos ? "" : spec.substr(colon + 1);
-  if (kind != "synth") bad_args("unknown dataset kind '" + kind + "' in '" + spec + "'; available: synth:easy, synth:hard");
+  if (kind != "synth")
+    bad_args("unknown dataset kind '" + kind + "' in '" + spec + "'; available: synth:easy, synth:hard");
   if (path != "easy" && path != "hard") bad_args("synth datasets are synth:easy and synth:hard, got '" + spec + "'");
   reid::synth::Setting s;
   s.identities = o.identities;
@@ -284,13 +292,14 @@ struct Method {
   }
 };
 
-using AnyMethod = std::variant<
-    Method<Sps<reid::Sift, reid::TrackedJoints>>, Method<Sps<reid::Sift, reid::NoHandsFeet<reid::TrackedJoints>>>,
-    Method<Sps<reid::Sift, reid::AllJoints>>, Method<Sps<reid::Sift, reid::NoHandsFeet<reid::AllJoints>>>,
-    Method<Sps<reid::opencv::Orb, reid::TrackedJoints>>,
-    Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::TrackedJoints>>>,
-    Method<Sps<reid::opencv::Orb, reid::AllJoints>>,
-    Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::AllJoints>>>>;
+using AnyMethod =
+    std::variant<Method<Sps<reid::Sift, reid::TrackedJoints>>,
+                 Method<Sps<reid::Sift, reid::NoHandsFeet<reid::TrackedJoints>>>,
+                 Method<Sps<reid::Sift, reid::AllJoints>>, Method<Sps<reid::Sift, reid::NoHandsFeet<reid::AllJoints>>>,
+                 Method<Sps<reid::opencv::Orb, reid::TrackedJoints>>,
+                 Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::TrackedJoints>>>,
+                 Method<Sps<reid::opencv::Orb, reid::AllJoints>>,
+                 Method<Sps<reid::opencv::Orb, reid::NoHandsFeet<reid::AllJoints>>>>;
 
 template <class M>
 AnyMethod make_named(const std::string& name) {
@@ -330,9 +339,11 @@ reid::eval::MethodResult evaluate_with(const M& m, const SynthDataset& ds, const
       std::vector<std::size_t> idx(m.gallery[id].size());
       std::iota(idx.begin(), idx.end(), std::size_t{0});
       if (o.shots > 0 && static_cast<std::size_t>(o.shots) < idx.size()) {
-        if (o.trials > 1 || t > 0) std::shuffle(idx.begin(), idx.end(), rng);
+        if (o.trials > 1 || t > 0)
+          std::shuffle(idx.begin(), idx.end(), rng);
         else  // one trial: evenly spaced shots, so the result does not hinge on a draw
-          for (std::size_t k = 0; k < static_cast<std::size_t>(o.shots); ++k) idx[k] = k * idx.size() / static_cast<std::size_t>(o.shots);
+          for (std::size_t k = 0; k < static_cast<std::size_t>(o.shots); ++k)
+            idx[k] = k * idx.size() / static_cast<std::size_t>(o.shots);
         idx.resize(static_cast<std::size_t>(o.shots));
       }
       for (std::size_t k : idx)
@@ -370,7 +381,8 @@ reid::eval::MethodResult evaluate_with(const M& m, const SynthDataset& ds, const
     decisions += (q ? " " : "") + std::to_string(sequences[q].truth) + "->" + decision_text(sequences[q].scores.best());
   r.notes.emplace_back("sequence_decisions", decisions);
   r.notes.emplace_back("frames_without_signature", std::to_string(m.failed));
-  for (const auto& [status, count] : m.rejected) r.notes.emplace_back(std::string("rejected: ") + reid::to_string(status), std::to_string(count));
+  for (const auto& [status, count] : m.rejected)
+    r.notes.emplace_back(std::string("rejected: ") + reid::to_string(status), std::to_string(count));
   r.notes.emplace_back("frames_extracted", std::to_string(m.extracted));
   r.notes.emplace_back("trials", std::to_string(o.trials));
   r.notes.emplace_back("shots", o.shots > 0 ? std::to_string(o.shots) : "all");
@@ -380,7 +392,8 @@ reid::eval::MethodResult evaluate_with(const M& m, const SynthDataset& ds, const
 template <class M>
 reid::eval::MethodResult evaluate(const M& m, const SynthDataset& ds, const Options& o) {
   if (o.flann) {
-        using G = reid::flann::FlannGallery<typename M::Sig::value_type, JS, reid::default_distance_t<decltype(m.pipeline.descriptor)>>;
+    using G = reid::flann::FlannGallery<typename M::Sig::value_type, JS,
+                                        reid::default_distance_t<decltype(m.pipeline.descriptor)>>;
     return evaluate_with(m, ds, o, [] { return G{}; });
   }
   return evaluate_with(m, ds, o, [&] { return m.pipeline.make_gallery(); });
@@ -400,7 +413,8 @@ std::vector<reid::eval::MethodResult> run_dataset(const SynthDataset& ds, const 
     for (int id = 0; id < ds.identities(); ++id)
       for (int i = 0; i < ds.gallery_frames(id); ++i) {
         const FrameData f = ds.gallery_frame(id, i);
-        for (auto& m : methods) std::visit([&](auto& mm) { mm.extract(f, mm.gallery, static_cast<std::size_t>(id)); }, m);
+        for (auto& m : methods)
+          std::visit([&](auto& mm) { mm.extract(f, mm.gallery, static_cast<std::size_t>(id)); }, m);
         bar.step();
       }
     for (int s = 0; s < ds.probe_sequences(); ++s)
@@ -417,7 +431,8 @@ std::vector<reid::eval::MethodResult> run_dataset(const SynthDataset& ds, const 
 
 void print_table(const SynthDataset& ds, const std::vector<reid::eval::MethodResult>& rs) {
   std::printf("\n%s: %s\n", ds.name().c_str(), ds.describe().c_str());
-  std::printf("%-18s %14s %14s %8s %8s %9s %8s\n", "Approach", "Extraction ms", "Matching ms", "Rank-1", "nAUC", "R1-Multi", "Probes");
+  std::printf("%-18s %14s %14s %8s %8s %9s %8s\n", "Approach", "Extraction ms", "Matching ms", "Rank-1", "nAUC",
+              "R1-Multi", "Probes");
   for (const auto& r : rs)
     std::printf("%-18s %14.2f %14.5f %8.1f %8.2f %9.1f %8zu\n", r.method.c_str(), r.extraction_ms_per_frame,
                 r.matching_ms_per_frame, 100.0 * r.cmc.rank1, 100.0 * r.cmc.nauc, 100.0 * r.r1_multi, r.probes);

@@ -6,8 +6,6 @@
 // global operator new (tests/support/allocation_counter.hpp), on this thread only.
 #include <gtest/gtest.h>
 
-#include "support/allocation_counter.hpp"
-
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/descriptors/sift.hpp"
 #include "reid/joints/joint_policy.hpp"
@@ -15,6 +13,7 @@
 #include "reid/matching/gallery.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "reid/synth/people.hpp"
+#include "support/allocation_counter.hpp"
 
 namespace {
 

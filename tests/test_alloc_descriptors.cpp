@@ -205,9 +205,10 @@ TEST(DescriptorAllocations, OrbBatchComputeAllocatesOnlyInsideOpenCvsOrbAfterWar
   }
   cv_kps = s.cv_kps;
   const Counts opencv = count([&] { reid::opencv::detail::window_orb().compute(stack, cv_kps, desc); });
-  std::printf("[ alloc    ] reid::opencv::Orb::compute, 20 keypoints: %ld operator new, %ld malloc; of which "
-              "cv::ORB::compute: %ld operator new, %ld malloc\n",
-              ours.news, ours.mallocs, opencv.news, opencv.mallocs);
+  std::printf(
+      "[ alloc    ] reid::opencv::Orb::compute, 20 keypoints: %ld operator new, %ld malloc; of which "
+      "cv::ORB::compute: %ld operator new, %ld malloc\n",
+      ours.news, ours.mallocs, opencv.news, opencv.mallocs);
   ::testing::Test::RecordProperty("orb_operator_new", static_cast<int>(ours.news));
   ::testing::Test::RecordProperty("orb_malloc", static_cast<int>(ours.mallocs));
   EXPECT_LE(ours.news, opencv.news);

@@ -2,10 +2,10 @@
 // Copyright (c) 2026 the reid developers
 // Policies have const, thread-safe call operators: one pipeline and one gallery serve several
 // threads at once (run under ThreadSanitizer by the tsan preset).
+#include <gtest/gtest.h>
+
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "reid/descriptors/sift.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <limits>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "reid/core/assert.hpp"
 #include "reid/core/camera.hpp"
@@ -127,7 +127,8 @@ TEST(Camera, ProjectsThroughExtrinsicsAndRejectsBehindAndNaN) {
 reid::Skeleton<reid::KinectV1> standing_person(float z) {
   reid::Skeleton<reid::KinectV1> s;
   for (int j = 0; j < 20; ++j) {
-    const float side = j >= 4 && j < 8 ? -0.2f : (j >= 8 && j < 12 ? 0.2f : (j >= 12 && j < 16 ? -0.1f : (j >= 16 ? 0.1f : 0.f)));
+    const float side =
+        j >= 4 && j < 8 ? -0.2f : (j >= 8 && j < 12 ? 0.2f : (j >= 12 && j < 16 ? -0.1f : (j >= 16 ? 0.1f : 0.f)));
     s.position[static_cast<std::size_t>(j)] = Eigen::Vector3f(side, -0.8f + 0.08f * static_cast<float>(j % 8), z);
     s.state[static_cast<std::size_t>(j)] = reid::JointState::kTracked;
   }
@@ -276,8 +277,8 @@ TEST(Distance, EuclideanOverCommonJointsNormalisedPerJoint) {
 
 TEST(Distance, HammingCountsBitsAcrossWordBoundaries) {
   std::uint8_t x[11] = {}, y[11] = {};
-  y[0] = 0xff;   // 8 bits in the first word
-  y[9] = 0x0f;   // 4 bits in the tail
+  y[0] = 0xff;  // 8 bits in the first word
+  y[9] = 0x0f;  // 4 bits in the tail
   EXPECT_FLOAT_EQ(reid::Hamming{}.row(x, y, 11), 12.f);
   reid::Signature<std::uint8_t, reid::Nite> a(11), b(11);
   a.push_row(2, x);
@@ -286,8 +287,12 @@ TEST(Distance, HammingCountsBitsAcrossWordBoundaries) {
 }
 
 TEST(Distance, DefaultDistanceFollowsTheElementType) {
-  struct F { using value_type = float; };
-  struct B { using value_type = std::uint8_t; };
+  struct F {
+    using value_type = float;
+  };
+  struct B {
+    using value_type = std::uint8_t;
+  };
   static_assert(std::is_same_v<reid::default_distance_t<F>, reid::Euclidean>);
   static_assert(std::is_same_v<reid::default_distance_t<B>, reid::Hamming>);
   SUCCEED();

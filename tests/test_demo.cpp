@@ -48,8 +48,8 @@ Outcome run(const reid::synth::Setting& s) {
 TEST(Demo, SpsSiftOnTheEasySettingReidentifiesEverySequenceAndMostFrames) {
   const reid::synth::Setting easy;  // the demo's defaults: 10 people, 20 frames, seed 42
   const Outcome o = run<reid::TrackedJoints>(easy);
-  EXPECT_GT(o.single.queries, 180u);    // few frames are rejected (person leaving the image)
-  EXPECT_GT(o.single.rank1, 0.6);       // chance is 0.1
+  EXPECT_GT(o.single.queries, 180u);  // few frames are rejected (person leaving the image)
+  EXPECT_GT(o.single.rank1, 0.6);     // chance is 0.1
   EXPECT_GT(o.single.nauc, 0.9);
   EXPECT_DOUBLE_EQ(o.r1_multi, 1.0);
 }

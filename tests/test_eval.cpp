@@ -20,8 +20,8 @@
 
 #include "reid/eval/cmc.hpp"
 #include "reid/eval/report.hpp"
-#include "test_support.hpp"
 #include "support/splitmix.hpp"
+#include "test_support.hpp"
 
 namespace {
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/matching/gallery.hpp"
@@ -129,8 +129,8 @@ struct MeanColour {
 reid::Skeleton<reid::KinectV1> upright(float z) {
   reid::Skeleton<reid::KinectV1> s;
   for (int j = 0; j < 20; ++j) {
-    s.position[static_cast<std::size_t>(j)] = Eigen::Vector3f(0.05f * static_cast<float>(j % 5) - 0.1f,
-                                                              0.1f * static_cast<float>(j / 5) - 0.2f, z);
+    s.position[static_cast<std::size_t>(j)] =
+        Eigen::Vector3f(0.05f * static_cast<float>(j % 5) - 0.1f, 0.1f * static_cast<float>(j / 5) - 0.2f, z);
     s.state[static_cast<std::size_t>(j)] = reid::JointState::kTracked;
   }
   return s;

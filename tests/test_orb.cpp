@@ -22,14 +22,14 @@
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
-#include "test_support.hpp"
 #include "support/splitmix.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 using reid::Keypoint;
-using reid::opencv::reference::OpenCvOrb;
 using reid::opencv::Orb;
+using reid::opencv::reference::OpenCvOrb;
 
 static_assert(reid::is_descriptor_v<Orb>);
 static_assert(reid::check_descriptor_and_distance<Orb, reid::Hamming>());

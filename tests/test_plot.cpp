@@ -14,8 +14,8 @@
 
 #include "reid/eval/cmc.hpp"
 #include "reid/opencv/plot.hpp"
-#include "test_support.hpp"
 #include "support/splitmix.hpp"
+#include "test_support.hpp"
 
 namespace {
 

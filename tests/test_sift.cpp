@@ -25,8 +25,8 @@
 #include "reid/distances/distance.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/sift.hpp"
-#include "test_support.hpp"
 #include "support/splitmix.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -564,8 +564,8 @@ Keypoint at(float x, float y, float r) {
 }
 
 TEST(SiftFeatureless, AFlatPatchIsNotDescribableWhateverItsGreyLevelColourOrScale) {
-  for (const cv::Scalar& colour : {cv::Scalar(0, 0, 0), cv::Scalar(77, 77, 77), cv::Scalar(255, 255, 255),
-                                  cv::Scalar(10, 200, 90)}) {
+  for (const cv::Scalar& colour :
+       {cv::Scalar(0, 0, 0), cv::Scalar(77, 77, 77), cv::Scalar(255, 255, 255), cv::Scalar(10, 200, 90)}) {
     const cv::Mat img(480, 640, CV_8UC3, colour);
     const ImageView v = *reid::opencv::view_of(img);
     std::vector<Keypoint> kps;
@@ -574,7 +574,7 @@ TEST(SiftFeatureless, AFlatPatchIsNotDescribableWhateverItsGreyLevelColourOrScal
     const Rows a = describe(sift, v, kps);
     for (std::size_t i = 0; i < kps.size(); ++i) {
       ASSERT_TRUE(sift.describable(kps[i], 640, 480)) << i;  // geometrically fine ...
-      EXPECT_EQ(a.ok[i], 0) << "r=" << kps[i].radius;      // ... but there is nothing to describe
+      EXPECT_EQ(a.ok[i], 0) << "r=" << kps[i].radius;        // ... but there is nothing to describe
       EXPECT_TRUE(std::all_of(a.row(i), a.row(i) + kDims, [](float x) { return x == 0.f; })) << i;
       float row[kDims];
       EXPECT_FALSE(sift(v, kps[i], row)) << i;

@@ -2,11 +2,11 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace reid::test {
 
@@ -31,10 +31,10 @@ inline std::filesystem::path tmp_dir() {
 }  // namespace reid::test
 
 /// Skips (locally) or fails (under CI=true) when a data path is absent.
-#define REID_REQUIRE_DATA(path)                                                                    \
-  do {                                                                                             \
-    if (!std::filesystem::exists(path)) {                                                          \
-      if (::reid::test::in_ci()) FAIL() << "required data is absent under CI: " << (path);        \
-      GTEST_SKIP() << "data absent: " << (path) << " (set REID_DATA_DIR)";                         \
-    }                                                                                              \
+#define REID_REQUIRE_DATA(path)                                                            \
+  do {                                                                                     \
+    if (!std::filesystem::exists(path)) {                                                  \
+      if (::reid::test::in_ci()) FAIL() << "required data is absent under CI: " << (path); \
+      GTEST_SKIP() << "data absent: " << (path) << " (set REID_DATA_DIR)";                 \
+    }                                                                                      \
   } while (false)

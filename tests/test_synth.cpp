@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "reid/core/assert.hpp"
 #include "reid/synth/people.hpp"
@@ -35,7 +35,8 @@ std::size_t count_mask(const Frame& f) {
 bool on_mask(const Frame& f, const Eigen::Vector2f& uv) {
   const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
   if (u < 0 || v < 0 || u >= f.mask.width || v >= f.mask.height) return false;
-  return f.mask.pixels[static_cast<std::size_t>(v) * static_cast<std::size_t>(f.mask.width) + static_cast<std::size_t>(u)] == 255;
+  return f.mask.pixels[static_cast<std::size_t>(v) * static_cast<std::size_t>(f.mask.width) +
+                       static_cast<std::size_t>(u)] == 255;
 }
 
 /// Colour statistics of the masked pixels in a box around the chest (between Spine and
@@ -52,13 +53,15 @@ TorsoStats torso_stats(const Frame& f) {
   const auto pa = f.camera.project(a), pb = f.camera.project(b);
   if (!pa || !pb) return st;
   const float half = f.camera.fx * 0.08f / (0.5f * (a.z() + b.z()));
-  const int u0 = static_cast<int>(std::min(pa->x(), pb->x()) - half), u1 = static_cast<int>(std::max(pa->x(), pb->x()) + half);
+  const int u0 = static_cast<int>(std::min(pa->x(), pb->x()) - half),
+            u1 = static_cast<int>(std::max(pa->x(), pb->x()) + half);
   const int v0 = static_cast<int>(std::min(pa->y(), pb->y())), v1 = static_cast<int>(std::max(pa->y(), pb->y()));
   double g = 0, g2 = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int v = std::max(v0, 0); v <= std::min(v1, f.rgb.height - 1); ++v)
     for (int u = std::max(u0, 0); u <= std::min(u1, f.rgb.width - 1); ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(f.rgb.width) + static_cast<std::size_t>(u);
+      const std::size_t i =
+          static_cast<std::size_t>(v) * static_cast<std::size_t>(f.rgb.width) + static_cast<std::size_t>(u);
       if (f.mask.pixels[i] != 255) continue;
       const std::uint8_t* p = f.rgb.pixels.data() + 3 * i;
       sum += Eigen::Vector3d(p[0], p[1], p[2]);
@@ -144,7 +147,8 @@ TEST(SynthGenerator, ConcurrentCallsGiveTheSameBytesAsSequentialOnes) {
   std::vector<Frame> seq, par(4);
   for (int k = 0; k < 4; ++k) seq.push_back(g.frame(k, SequenceKind::kProbe, 3 * k));
   std::vector<std::thread> threads;
-  for (int k = 0; k < 4; ++k) threads.emplace_back([&g, &par, k] { par[static_cast<std::size_t>(k)] = g.frame(k, SequenceKind::kProbe, 3 * k); });
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&g, &par, k] { par[static_cast<std::size_t>(k)] = g.frame(k, SequenceKind::kProbe, 3 * k); });
   for (std::thread& t : threads) t.join();
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(seq[k].rgb.pixels, par[k].rgb.pixels);
@@ -372,9 +376,10 @@ TEST(SynthGenerator, IdentitiesHaveDistinctBodyDimensions) {
   for (reid::IdentityId id = 0; id < 10; ++id) {
     const auto& p = g.frame(id, SequenceKind::kGallery, 0).skeleton.position;
     auto len = [&p](int a, int b) { return (p[static_cast<std::size_t>(a)] - p[static_cast<std::size_t>(b)]).norm(); };
-    dims.emplace_back(len(KinectV1::kHead, KinectV1::kHipCenter), len(KinectV1::kShoulderLeft, KinectV1::kShoulderRight),
-                      len(KinectV1::kHipLeft, KinectV1::kKneeLeft) + len(KinectV1::kKneeLeft, KinectV1::kAnkleLeft),
-                      len(KinectV1::kShoulderLeft, KinectV1::kElbowLeft) + len(KinectV1::kElbowLeft, KinectV1::kWristLeft));
+    dims.emplace_back(
+        len(KinectV1::kHead, KinectV1::kHipCenter), len(KinectV1::kShoulderLeft, KinectV1::kShoulderRight),
+        len(KinectV1::kHipLeft, KinectV1::kKneeLeft) + len(KinectV1::kKneeLeft, KinectV1::kAnkleLeft),
+        len(KinectV1::kShoulderLeft, KinectV1::kElbowLeft) + len(KinectV1::kElbowLeft, KinectV1::kWristLeft));
   }
   for (int k = 0; k < 4; ++k) {
     float lo = 1e9f, hi = -1e9f;
@@ -385,7 +390,8 @@ TEST(SynthGenerator, IdentitiesHaveDistinctBodyDimensions) {
     EXPECT_GT(hi - lo, 0.02f) << k;
   }
   for (std::size_t a = 0; a < dims.size(); ++a)
-    for (std::size_t b = a + 1; b < dims.size(); ++b) EXPECT_GT((dims[a] - dims[b]).cwiseAbs().maxCoeff(), 0.01f) << a << " " << b;
+    for (std::size_t b = a + 1; b < dims.size(); ++b)
+      EXPECT_GT((dims[a] - dims[b]).cwiseAbs().maxCoeff(), 0.01f) << a << " " << b;
 }
 
 TEST(SynthGenerator, WalkingSwingsTheLegsBackAndForth) {
@@ -406,7 +412,8 @@ TEST(SynthGenerator, WalkingSwingsTheLegsBackAndForth) {
 TEST(SynthGenerator, GalleryWalksTowardsTheCameraAndProbesTurnAcross) {
   const Generator g(small_setting());
   auto facing = [](const Frame& f) {  // angle of the shoulder line to the image plane
-    const Eigen::Vector3f d = f.skeleton.position[KinectV1::kShoulderRight] - f.skeleton.position[KinectV1::kShoulderLeft];
+    const Eigen::Vector3f d =
+        f.skeleton.position[KinectV1::kShoulderRight] - f.skeleton.position[KinectV1::kShoulderLeft];
     return std::atan2(std::fabs(d.z()), std::fabs(d.x()));
   };
   int gallery_frontal = 0, gallery = 0, probe_profile = 0, probe = 0;
@@ -422,7 +429,8 @@ TEST(SynthGenerator, GalleryWalksTowardsTheCameraAndProbesTurnAcross) {
     // The probe person turns: the heading changes by more than 45 degrees over the sequence.
     const Frame p0 = g.frame(id, SequenceKind::kProbe, 0), p1 = g.frame(id, SequenceKind::kProbe, 19);
     auto heading = [](const Frame& f) {
-      const Eigen::Vector3f d = f.skeleton.position[KinectV1::kShoulderRight] - f.skeleton.position[KinectV1::kShoulderLeft];
+      const Eigen::Vector3f d =
+          f.skeleton.position[KinectV1::kShoulderRight] - f.skeleton.position[KinectV1::kShoulderLeft];
       return std::atan2(d.z(), d.x());
     };
     float turn = std::fabs(heading(p1) - heading(p0));
@@ -498,7 +506,8 @@ TEST(SynthGenerator, IlluminationChangeAltersProbeColoursButNotGeometry) {
     };
     EXPECT_GT(std::fabs(red_blue(a) - red_blue(b)), 0.1);
     // The gallery is not affected.
-    EXPECT_EQ(plain.frame(id, SequenceKind::kGallery, 8).rgb.pixels, changed.frame(id, SequenceKind::kGallery, 8).rgb.pixels);
+    EXPECT_EQ(plain.frame(id, SequenceKind::kGallery, 8).rgb.pixels,
+              changed.frame(id, SequenceKind::kGallery, 8).rgb.pixels);
   }
 }
 
@@ -513,16 +522,19 @@ TEST(SynthGenerator, OccluderHidesPartOfTheProbePerson) {
     for (int i = 0; i < 20; i += 2) {
       const Frame a = plain.frame(id, SequenceKind::kProbe, i), b = occluded.frame(id, SequenceKind::kProbe, i);
       std::size_t only_b = 0;
-      for (std::size_t p = 0; p < a.mask.pixels.size(); ++p) only_b += b.mask.pixels[p] == 255 && a.mask.pixels[p] != 255;
+      for (std::size_t p = 0; p < a.mask.pixels.size(); ++p)
+        only_b += b.mask.pixels[p] == 255 && a.mask.pixels[p] != 255;
       EXPECT_EQ(only_b, 0u);  // the occluder only removes pixels of the person
       const double na = static_cast<double>(count_mask(a)), nb = static_cast<double>(count_mask(b));
       hidden_max = std::max(hidden_max, 1.0 - nb / na);
       for (int j = 0; j < KinectV1::kCount; ++j)
-        some_joint_hidden |= a.skeleton.tracked(j) && b.skeleton.state[static_cast<std::size_t>(j)] == JointState::kInferred;
+        some_joint_hidden |=
+            a.skeleton.tracked(j) && b.skeleton.state[static_cast<std::size_t>(j)] == JointState::kInferred;
     }
     EXPECT_GT(hidden_max, 0.12) << id;
     EXPECT_TRUE(some_joint_hidden) << id;
-    EXPECT_EQ(plain.frame(id, SequenceKind::kGallery, 4).mask.pixels, occluded.frame(id, SequenceKind::kGallery, 4).mask.pixels);
+    EXPECT_EQ(plain.frame(id, SequenceKind::kGallery, 4).mask.pixels,
+              occluded.frame(id, SequenceKind::kGallery, 4).mask.pixels);
   }
 }
 

@@ -2,13 +2,13 @@
 // Copyright (c) 2026 the reid developers
 // Getting a tracker's skeleton in: the joint sets against the trackers' own orders, from_tracker
 // (units, axes, confidences), joint-set mapping, and the scale check on made-up and real people.
-#include <cstdlib>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <string>

@@ -9,6 +9,7 @@
 // reid/reid_flann.hpp). Every unit that includes this header pays seconds of compile time
 // (benchmarks/README.md, "Compile time"): a program is cheaper with the narrow headers it uses.
 
+#include "reid/aggregators/aggregators.hpp"
 #include "reid/core/assert.hpp"
 #include "reid/core/camera.hpp"
 #include "reid/core/concepts.hpp"
@@ -24,22 +25,17 @@
 #include "reid/core/skeleton.hpp"
 #include "reid/core/skeleton_check.hpp"
 #include "reid/core/tracker.hpp"
-
-#include "reid/keypoints/keypoint.hpp"
-#include "reid/keypoints/skeleton_joints.hpp"
-
 #include "reid/descriptors/sift.hpp"
-#include "reid/joints/joint_policy.hpp"
 #include "reid/distances/distance.hpp"
-#include "reid/matching/gallery.hpp"
-#include "reid/aggregators/aggregators.hpp"
-#include "reid/pipeline/sps_pipeline.hpp"
-
 #include "reid/eval/cmc.hpp"
 #include "reid/eval/report.hpp"
-
 #include "reid/io/camera_xml.hpp"
 #include "reid/io/crops.hpp"
 #include "reid/io/gallery_file.hpp"
 #include "reid/io/ucalgary.hpp"
 #include "reid/io/utkinect.hpp"
+#include "reid/joints/joint_policy.hpp"
+#include "reid/keypoints/keypoint.hpp"
+#include "reid/keypoints/skeleton_joints.hpp"
+#include "reid/matching/gallery.hpp"
+#include "reid/pipeline/sps_pipeline.hpp"

@@ -3,6 +3,7 @@
 // A custom joint set without kSymmetric: the message names the missing member.
 #include <array>
 #include <string_view>
+
 #include "common.hpp"
 struct Two {
   static constexpr int kCount = 2;

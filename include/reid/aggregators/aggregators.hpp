@@ -90,7 +90,7 @@ struct Vote {
   struct Accumulator {
     detail::IdentitySlots slots;
     std::vector<double> votes, rank_sum, present_size_sum;
-    double size_sum = 0.0;   // sum over counted frames of the frame's identity count
+    double size_sum = 0.0;  // sum over counted frames of the frame's identity count
     std::size_t max_size = 0;
     int frames = 0;
     std::vector<std::size_t> order;  // scratch, reused

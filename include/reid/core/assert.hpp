@@ -24,8 +24,7 @@ class AssertionError : public std::logic_error {
 using AssertionHandler = void (*)(const char* expr, const char* msg, const char* file, int line);
 
 namespace detail {
-[[noreturn]] inline void default_assertion_handler(const char* expr, const char* msg, const char* file,
-                                                   int line) {
+[[noreturn]] inline void default_assertion_handler(const char* expr, const char* msg, const char* file, int line) {
   throw AssertionError(std::string("reid: assertion failed: ") + expr + " (" + msg + ") at " + file + ":" +
                        std::to_string(line));
 }
@@ -51,8 +50,8 @@ namespace detail {
 
 /// Always-on check of a programmer error (violated precondition). Routed to the replaceable
 /// handler; never used for bad user data, which gets a result struct or std::optional instead.
-#define REID_CHECK(expr, msg)                                                   \
-  do {                                                                          \
+#define REID_CHECK(expr, msg)                                                      \
+  do {                                                                             \
     if (!(expr)) ::reid::detail::assertion_failed(#expr, msg, __FILE__, __LINE__); \
   } while (false)
 

@@ -2,11 +2,10 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
-#include <cmath>
-#include <optional>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <optional>
 
 namespace reid {
 
@@ -15,9 +14,9 @@ namespace reid {
 /// Thread safety: a plain value type; const members may be used from several threads at once,
 /// changing one needs exclusive access.
 struct PinholeCamera {
-  float fx = 525.f, fy = 525.f;     ///< focal lengths, pixels
-  float cx = 319.5f, cy = 239.5f;   ///< principal point, pixels
-  int width = 640, height = 480;    ///< image size, pixels
+  float fx = 525.f, fy = 525.f;                                   ///< focal lengths, pixels
+  float cx = 319.5f, cy = 239.5f;                                 ///< principal point, pixels
+  int width = 640, height = 480;                                  ///< image size, pixels
   Eigen::Isometry3f T_rgb_depth = Eigen::Isometry3f::Identity();  ///< depth frame -> colour frame
 
   /// Mean focal length f of SPS Eq. 1.
@@ -51,8 +50,10 @@ struct PinholeCamera {
   /// The same camera for an image scaled by s (e.g. 2 for 640x480 -> 1280x960).
   [[nodiscard]] PinholeCamera scaled(float s) const noexcept {
     PinholeCamera c = *this;
-    c.fx *= s; c.fy *= s;
-    c.cx = (cx + 0.5f) * s - 0.5f; c.cy = (cy + 0.5f) * s - 0.5f;
+    c.fx *= s;
+    c.fy *= s;
+    c.cx = (cx + 0.5f) * s - 0.5f;
+    c.cy = (cy + 0.5f) * s - 0.5f;
     c.width = static_cast<int>(std::lround(static_cast<float>(width) * s));
     c.height = static_cast<int>(std::lround(static_cast<float>(height) * s));
     return c;

@@ -57,7 +57,6 @@ struct is_no_default_distance : std::false_type {};
 template <class T>
 struct is_no_default_distance<NoDefaultDistance<T>> : std::true_type {};
 
-
 template <class T, class = void>
 struct has_value_type : std::false_type {};
 template <class T>
@@ -71,10 +70,11 @@ struct has_dims<T, std::void_t<decltype(T::dims)>> : std::is_convertible<decltyp
 template <class D, class = void>
 struct has_keypoint_call : std::false_type {};
 template <class D>
-struct has_keypoint_call<D, std::void_t<decltype(std::declval<const D&>()(std::declval<const ImageView&>(),
-                                                                          std::declval<const Keypoint&>(),
-                                                                          std::declval<typename D::value_type*>()))>>
-    : std::is_convertible<decltype(std::declval<const D&>()(std::declval<const ImageView&>(), std::declval<const Keypoint&>(),
+struct has_keypoint_call<
+    D, std::void_t<decltype(std::declval<const D&>()(std::declval<const ImageView&>(), std::declval<const Keypoint&>(),
+                                                     std::declval<typename D::value_type*>()))>>
+    : std::is_convertible<decltype(std::declval<const D&>()(std::declval<const ImageView&>(),
+                                                            std::declval<const Keypoint&>(),
                                                             std::declval<typename D::value_type*>())),
                           bool> {};
 
@@ -94,24 +94,27 @@ struct has_runtime_dims<D, std::void_t<decltype(std::declval<const D&>().runtime
 template <class Dist, class = void>
 struct is_distance : std::false_type {};
 template <class Dist>
-struct is_distance<Dist, std::void_t<typename Dist::value_type,
-                                     decltype(std::declval<const Dist&>().row(
-                                         std::declval<const typename Dist::value_type*>(),
-                                         std::declval<const typename Dist::value_type*>(), 1)),
-                                     decltype(std::declval<const Dist&>().finish(0.f, 1))>> : std::true_type {};
+struct is_distance<
+    Dist, std::void_t<typename Dist::value_type,
+                      decltype(std::declval<const Dist&>().row(std::declval<const typename Dist::value_type*>(),
+                                                               std::declval<const typename Dist::value_type*>(), 1)),
+                      decltype(std::declval<const Dist&>().finish(0.f, 1))>> : std::true_type {};
 
 template <class P, class JS, class = void>
 struct is_joint_policy : std::false_type {};
 template <class P, class JS>
-struct is_joint_policy<P, JS, std::void_t<decltype(std::declval<const P&>().template plan<JS>(std::declval<const Keypoints&>()))>>
-    : std::is_same<decltype(std::declval<const P&>().template plan<JS>(std::declval<const Keypoints&>())), JointPlan> {};
+struct is_joint_policy<
+    P, JS, std::void_t<decltype(std::declval<const P&>().template plan<JS>(std::declval<const Keypoints&>()))>>
+    : std::is_same<decltype(std::declval<const P&>().template plan<JS>(std::declval<const Keypoints&>())), JointPlan> {
+};
 
 template <class S, class = void>
 struct is_keypoint_source : std::false_type {};
 template <class S>
-struct is_keypoint_source<S, std::void_t<typename S::joint_set,
-                                         decltype(std::declval<const S&>()(std::declval<const Skeleton<typename S::joint_set>&>(),
-                                                                           std::declval<const PinholeCamera&>()))>>
+struct is_keypoint_source<S,
+                          std::void_t<typename S::joint_set, decltype(std::declval<const S&>()(
+                                                                 std::declval<const Skeleton<typename S::joint_set>&>(),
+                                                                 std::declval<const PinholeCamera&>()))>>
     : std::is_same<decltype(std::declval<const S&>()(std::declval<const Skeleton<typename S::joint_set>&>(),
                                                      std::declval<const PinholeCamera&>())),
                    Keypoints> {};
@@ -119,10 +122,11 @@ struct is_keypoint_source<S, std::void_t<typename S::joint_set,
 template <class A, class = void>
 struct is_aggregator : std::false_type {};
 template <class A>
-struct is_aggregator<A, std::void_t<decltype(std::declval<const A&>().start()),
-                                    decltype(std::declval<decltype(std::declval<const A&>().start())&>().add(
-                                        std::declval<const IdentityScores&>())),
-                                    decltype(std::declval<const decltype(std::declval<const A&>().start())&>().result())>>
+struct is_aggregator<A,
+                     std::void_t<decltype(std::declval<const A&>().start()),
+                                 decltype(std::declval<decltype(std::declval<const A&>().start())&>().add(
+                                     std::declval<const IdentityScores&>())),
+                                 decltype(std::declval<const decltype(std::declval<const A&>().start())&>().result())>>
     : std::true_type {};
 
 template <class D>
@@ -145,7 +149,7 @@ constexpr bool has_call() {
 
 template <class D>
 inline constexpr bool is_descriptor_v =
-    detail::has_value_type<D>::value && detail::valid_dims<D>() && detail::has_call<D>();
+    detail::has_value_type<D>::value&& detail::valid_dims<D>() && detail::has_call<D>();
 template <class Dist>
 inline constexpr bool is_distance_v = detail::is_distance<Dist>::value;
 
@@ -173,8 +177,9 @@ constexpr bool check_descriptor() {
                   "`using value_type = std::uint8_t;` (packed binary rows)");
     return false;
   } else if constexpr (!detail::has_dims<D>::value) {
-    static_assert(detail::dependent_false_v<D>,
-                  "reid: a descriptor policy needs `static constexpr int dims = N;` (elements per row, -1 for run time)");
+    static_assert(
+        detail::dependent_false_v<D>,
+        "reid: a descriptor policy needs `static constexpr int dims = N;` (elements per row, -1 for run time)");
     return false;
   } else if constexpr (D::dims == -1 && !detail::has_runtime_dims<D>::value) {
     static_assert(detail::dependent_false_v<D>,
@@ -186,10 +191,11 @@ constexpr bool check_descriptor() {
                   "reid: a descriptor policy's `dims` must be positive, or -1 with `int runtime_dims() const`");
     return false;
   } else if constexpr (!detail::has_call<D>()) {
-    static_assert(detail::dependent_false_v<D>,
-                  "reid: a descriptor policy needs `bool operator()(const ImageView&, const Keypoint&, value_type* row) "
-                  "const` or `void compute(const ImageView&, const std::vector<Keypoint>&, value_type*, std::uint8_t*) "
-                  "const`");
+    static_assert(
+        detail::dependent_false_v<D>,
+        "reid: a descriptor policy needs `bool operator()(const ImageView&, const Keypoint&, value_type* row) "
+        "const` or `void compute(const ImageView&, const std::vector<Keypoint>&, value_type*, std::uint8_t*) "
+        "const`");
     return false;
   } else {
     return true;
@@ -216,8 +222,9 @@ constexpr bool check_distance() {
     return false;
   } else if constexpr (std::is_same_v<typename Dist::value_type, std::uint8_t> &&
                        !std::is_same_v<typename D::value_type, std::uint8_t>) {
-    static_assert(detail::dependent_false_v<D>,
-                  "reid: Hamming distance needs a binary (std::uint8_t) descriptor; use Euclidean for float descriptors");
+    static_assert(
+        detail::dependent_false_v<D>,
+        "reid: Hamming distance needs a binary (std::uint8_t) descriptor; use Euclidean for float descriptors");
     return false;
   } else if constexpr (std::is_floating_point_v<typename Dist::value_type> &&
                        std::is_same_v<typename D::value_type, std::uint8_t>) {
@@ -226,7 +233,8 @@ constexpr bool check_distance() {
                   "descriptors");
     return false;
   } else if constexpr (!std::is_same_v<typename Dist::value_type, typename D::value_type>) {
-    static_assert(detail::dependent_false_v<D>, "reid: the distance's value_type must equal the descriptor's value_type");
+    static_assert(detail::dependent_false_v<D>,
+                  "reid: the distance's value_type must equal the descriptor's value_type");
     return false;
   } else {
     return true;
@@ -245,9 +253,10 @@ constexpr bool check_descriptor_and_distance() {
 template <class S>
 constexpr bool check_keypoint_source() {
   if constexpr (!detail::is_keypoint_source<S>::value) {
-    static_assert(detail::dependent_false_v<S>,
-                  "reid: the keypoint source needs `using joint_set = JS;` and `Keypoints operator()(const Skeleton<JS>&, "
-                  "const PinholeCamera&) const`; see reid::SkeletonJoints");
+    static_assert(
+        detail::dependent_false_v<S>,
+        "reid: the keypoint source needs `using joint_set = JS;` and `Keypoints operator()(const Skeleton<JS>&, "
+        "const PinholeCamera&) const`; see reid::SkeletonJoints");
     return false;
   } else {
     return true;

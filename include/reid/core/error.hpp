@@ -31,40 +31,55 @@ class Error : public std::runtime_error {
 /// Why a stage produced no result. Expected outcomes of real data, never exceptions.
 enum class Status {
   kOk = 0,
-  kEmptyImage,          ///< the image has no pixels
-  kWrongImageFormat,    ///< e.g. colour needed, grey given
-  kNoUsableJoints,      ///< no joint passed the joint policy and the keypoint checks
-  kTooFewJoints,        ///< fewer usable joints than the setting asks for
-  kPersonOutOfImage,    ///< the person is partly out of the image (frame flagged, SPS Sec. II-A)
-  kPersonTooFar,        ///< the person is farther than the setting's limit (3.5 m in the paper)
-  kLengthMismatch,      ///< descriptor or signature lengths differ
-  kUnknownIdentity,     ///< the gallery has no such identity
-  kEmptyGallery,        ///< nothing to match against
-  kEmptyCloud,          ///< a point cloud with no finite point
-  kNotConverged,        ///< an iterative solver did not converge
-  kNonFiniteDescriptor, ///< a descriptor row holds NaN or infinite values
-  kImageSizeMismatch,   ///< the image's size differs from the camera's (wrong camera or resized image)
-  kImplausibleScale,    ///< skeleton positions are not in metres (millimetres?) or have the wrong axes
+  kEmptyImage,           ///< the image has no pixels
+  kWrongImageFormat,     ///< e.g. colour needed, grey given
+  kNoUsableJoints,       ///< no joint passed the joint policy and the keypoint checks
+  kTooFewJoints,         ///< fewer usable joints than the setting asks for
+  kPersonOutOfImage,     ///< the person is partly out of the image (frame flagged, SPS Sec. II-A)
+  kPersonTooFar,         ///< the person is farther than the setting's limit (3.5 m in the paper)
+  kLengthMismatch,       ///< descriptor or signature lengths differ
+  kUnknownIdentity,      ///< the gallery has no such identity
+  kEmptyGallery,         ///< nothing to match against
+  kEmptyCloud,           ///< a point cloud with no finite point
+  kNotConverged,         ///< an iterative solver did not converge
+  kNonFiniteDescriptor,  ///< a descriptor row holds NaN or infinite values
+  kImageSizeMismatch,    ///< the image's size differs from the camera's (wrong camera or resized image)
+  kImplausibleScale,     ///< skeleton positions are not in metres (millimetres?) or have the wrong axes
 };
 
 /// A short English description of a status, for messages.
 [[nodiscard]] inline const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kEmptyImage: return "empty image";
-    case Status::kWrongImageFormat: return "wrong image format";
-    case Status::kNoUsableJoints: return "no usable joints";
-    case Status::kTooFewJoints: return "too few usable joints";
-    case Status::kPersonOutOfImage: return "person partly out of the image";
-    case Status::kPersonTooFar: return "person too far from the sensor";
-    case Status::kLengthMismatch: return "descriptor or signature lengths differ";
-    case Status::kUnknownIdentity: return "unknown identity";
-    case Status::kEmptyGallery: return "empty gallery";
-    case Status::kEmptyCloud: return "empty point cloud";
-    case Status::kNotConverged: return "did not converge";
-    case Status::kNonFiniteDescriptor: return "descriptor row has NaN or infinite values";
-    case Status::kImageSizeMismatch: return "image size differs from the camera's";
-    case Status::kImplausibleScale: return "implausible skeleton scale (millimetres instead of metres, or y up?)";
+    case Status::kOk:
+      return "ok";
+    case Status::kEmptyImage:
+      return "empty image";
+    case Status::kWrongImageFormat:
+      return "wrong image format";
+    case Status::kNoUsableJoints:
+      return "no usable joints";
+    case Status::kTooFewJoints:
+      return "too few usable joints";
+    case Status::kPersonOutOfImage:
+      return "person partly out of the image";
+    case Status::kPersonTooFar:
+      return "person too far from the sensor";
+    case Status::kLengthMismatch:
+      return "descriptor or signature lengths differ";
+    case Status::kUnknownIdentity:
+      return "unknown identity";
+    case Status::kEmptyGallery:
+      return "empty gallery";
+    case Status::kEmptyCloud:
+      return "empty point cloud";
+    case Status::kNotConverged:
+      return "did not converge";
+    case Status::kNonFiniteDescriptor:
+      return "descriptor row has NaN or infinite values";
+    case Status::kImageSizeMismatch:
+      return "image size differs from the camera's";
+    case Status::kImplausibleScale:
+      return "implausible skeleton scale (millimetres instead of metres, or y up?)";
   }
   return "unknown status";
 }

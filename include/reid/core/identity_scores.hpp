@@ -34,7 +34,10 @@ struct IdentityScores {
     float s = std::numeric_limits<float>::infinity();
     const std::size_t n = ids.size() < scores.size() ? ids.size() : scores.size();
     for (std::size_t i = 0; i < n; ++i)
-      if (scores[i] < s) { s = scores[i]; id = ids[i]; }
+      if (scores[i] < s) {
+        s = scores[i];
+        id = ids[i];
+      }
     return id;
   }
   /// The score of identity `id`; empty when `id` is not among `ids`.

@@ -19,11 +19,14 @@ enum class PixelFormat : std::uint8_t { kGray8, kRGB8, kBGR8, kRGBA8, kBGRA8 };
 /// Channels of a pixel format.
 [[nodiscard]] constexpr int channels(PixelFormat f) noexcept {
   switch (f) {
-    case PixelFormat::kGray8: return 1;
+    case PixelFormat::kGray8:
+      return 1;
     case PixelFormat::kRGB8:
-    case PixelFormat::kBGR8: return 3;
+    case PixelFormat::kBGR8:
+      return 3;
     case PixelFormat::kRGBA8:
-    case PixelFormat::kBGRA8: return 4;
+    case PixelFormat::kBGRA8:
+      return 4;
   }
   return 0;
 }
@@ -36,11 +39,14 @@ struct RgbOffsets {
 /// Where red, green and blue sit in a pixel of format f.
 [[nodiscard]] constexpr RgbOffsets rgb_offsets(PixelFormat f) noexcept {
   switch (f) {
-    case PixelFormat::kGray8: return {0, 0, 0};
+    case PixelFormat::kGray8:
+      return {0, 0, 0};
     case PixelFormat::kRGB8:
-    case PixelFormat::kRGBA8: return {0, 1, 2};
+    case PixelFormat::kRGBA8:
+      return {0, 1, 2};
     case PixelFormat::kBGR8:
-    case PixelFormat::kBGRA8: return {2, 1, 0};
+    case PixelFormat::kBGRA8:
+      return {2, 1, 0};
   }
   return {};
 }
@@ -78,10 +84,14 @@ inline void gray_row(const std::uint8_t* p, PixelFormat f, int n, T* out) noexce
     case PixelFormat::kGray8:
       for (int k = 0; k < n; ++k) out[k] = static_cast<T>(p[k]);
       return;
-    case PixelFormat::kRGB8: return detail::gray_row_of<3, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
-    case PixelFormat::kBGR8: return detail::gray_row_of<3, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
-    case PixelFormat::kRGBA8: return detail::gray_row_of<4, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
-    case PixelFormat::kBGRA8: return detail::gray_row_of<4, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
+    case PixelFormat::kRGB8:
+      return detail::gray_row_of<3, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
+    case PixelFormat::kBGR8:
+      return detail::gray_row_of<3, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
+    case PixelFormat::kRGBA8:
+      return detail::gray_row_of<4, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
+    case PixelFormat::kBGRA8:
+      return detail::gray_row_of<4, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
   }
 }
 
@@ -97,8 +107,7 @@ struct ImageView {
 
   ImageView() = default;
   ImageView(const std::uint8_t* d, int w, int h, PixelFormat f, std::ptrdiff_t s = 0) noexcept
-      : data(d), width(w), height(h), stride(s ? s : static_cast<std::ptrdiff_t>(w) * reid::channels(f)),
-        format(f) {}
+      : data(d), width(w), height(h), stride(s ? s : static_cast<std::ptrdiff_t>(w) * reid::channels(f)), format(f) {}
 
   [[nodiscard]] bool empty() const noexcept { return data == nullptr || width <= 0 || height <= 0; }
   [[nodiscard]] int channels() const noexcept { return reid::channels(format); }
@@ -133,13 +142,17 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, PixelFormat f, std::uint8_t fill = 0)
-      : pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(reid::channels(f)), fill),
-        width(w), height(h), format(f) {}
+      : pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(reid::channels(f)),
+               fill),
+        width(w),
+        height(h),
+        format(f) {}
 
   [[nodiscard]] ImageView view() const noexcept { return {pixels.data(), width, height, format}; }
   [[nodiscard]] std::uint8_t* pixel(int x, int y) noexcept {
-    return pixels.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
-                               static_cast<std::size_t>(reid::channels(format));
+    return pixels.data() +
+           (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
+               static_cast<std::size_t>(reid::channels(format));
   }
   [[nodiscard]] bool empty() const noexcept { return pixels.empty(); }
 };

@@ -20,9 +20,7 @@ class JointMask {
     return JointMask(n >= 32 ? 0xffffffffu : ((1u << n) - 1u));
   }
   [[nodiscard]] constexpr bool test(int j) const noexcept { return (bits_ >> j) & 1u; }
-  constexpr void set(int j, bool on = true) noexcept {
-    bits_ = on ? (bits_ | (1u << j)) : (bits_ & ~(1u << j));
-  }
+  constexpr void set(int j, bool on = true) noexcept { bits_ = on ? (bits_ | (1u << j)) : (bits_ & ~(1u << j)); }
   [[nodiscard]] int count() const noexcept { return static_cast<int>(std::bitset<32>(bits_).count()); }
   /// Number of set joints with an index below j: the row of joint j in a packed signature.
   [[nodiscard]] int rank(int j) const noexcept {

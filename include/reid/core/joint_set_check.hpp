@@ -17,10 +17,10 @@ namespace detail {
 template <class T>
 inline constexpr bool joint_set_false_v = false;
 
-#define REID_DETAIL_HAS_MEMBER(trait, member)                                          \
-  template <class T, class = void>                                                     \
-  struct trait : std::false_type {};                                                   \
-  template <class T>                                                                   \
+#define REID_DETAIL_HAS_MEMBER(trait, member) \
+  template <class T, class = void>            \
+  struct trait : std::false_type {};          \
+  template <class T>                          \
   struct trait<T, std::void_t<decltype(T::member)>> : std::true_type {};
 REID_DETAIL_HAS_MEMBER(js_has_count, kCount)
 REID_DETAIL_HAS_MEMBER(js_has_names, kNames)
@@ -37,8 +37,9 @@ template <class JS>
 constexpr bool check_joint_set() {
   using detail::joint_set_false_v;
   if constexpr (!detail::js_has_count<JS>::value) {
-    static_assert(joint_set_false_v<JS>,
-                  "reid: not a joint set: a joint set type (such as reid::KinectV1) needs `static constexpr int kCount`");
+    static_assert(
+        joint_set_false_v<JS>,
+        "reid: not a joint set: a joint set type (such as reid::KinectV1) needs `static constexpr int kCount`");
     return false;
   } else if constexpr (!(JS::kCount > 0 && JS::kCount <= 32)) {
     static_assert(joint_set_false_v<JS>, "reid: a joint set's kCount must be between 1 and 32 (masks are 32-bit)");
@@ -60,14 +61,16 @@ constexpr bool check_joint_set() {
                   "reid: a joint set needs `static constexpr std::array<int, N> kHandsFeet` (the joints NHF drops)");
     return false;
   } else if constexpr (!detail::js_has_to_common<JS>::value) {
-    static_assert(joint_set_false_v<JS>,
-                  "reid: a joint set needs `static constexpr std::array<int, kCount> kToCommon` (index in the Kinect v2 "
-                  "order)");
+    static_assert(
+        joint_set_false_v<JS>,
+        "reid: a joint set needs `static constexpr std::array<int, kCount> kToCommon` (index in the Kinect v2 "
+        "order)");
     return false;
   } else if constexpr (std::size(JS::kNames) != static_cast<std::size_t>(JS::kCount) ||
                        std::size(JS::kSymmetric) != static_cast<std::size_t>(JS::kCount) ||
                        std::size(JS::kToCommon) != static_cast<std::size_t>(JS::kCount)) {
-    static_assert(joint_set_false_v<JS>, "reid: a joint set's kNames, kSymmetric and kToCommon need kCount entries each");
+    static_assert(joint_set_false_v<JS>,
+                  "reid: a joint set's kNames, kSymmetric and kToCommon need kCount entries each");
     return false;
   } else {
     return true;
@@ -79,8 +82,10 @@ namespace detail {
 template <class JS>
 constexpr int joint_count_or_one() {
   if constexpr (js_has_count<JS>::value) {
-    if constexpr (JS::kCount > 0 && JS::kCount <= 32) return JS::kCount;
-    else return 1;
+    if constexpr (JS::kCount > 0 && JS::kCount <= 32)
+      return JS::kCount;
+    else
+      return 1;
   } else {
     return 1;
   }

@@ -18,10 +18,10 @@ inline constexpr int kMaxJoints = 32;
 /// Why a joint yields no keypoint.
 enum class KeypointIssue : std::uint8_t {
   kNone = 0,
-  kMissing,        ///< position NaN / infinite / absent, or never filled by the keypoint source
-  kBehindCamera,   ///< z <= 0 in the colour frame
-  kOutsideImage,   ///< projected outside the image (or closer to the border than allowed)
-  kBadRadius,      ///< Eq. 1 gave a non-finite or non-positive radius
+  kMissing,       ///< position NaN / infinite / absent, or never filled by the keypoint source
+  kBehindCamera,  ///< z <= 0 in the colour frame
+  kOutsideImage,  ///< projected outside the image (or closer to the border than allowed)
+  kBadRadius,     ///< Eq. 1 gave a non-finite or non-positive radius
 };
 
 /// A keypoint at a skeleton joint: where a descriptor is evaluated.
@@ -29,11 +29,11 @@ enum class KeypointIssue : std::uint8_t {
 /// should describe. Each descriptor policy maps it to its own scale parameter.
 /// A plain value type: safe to copy and share between threads.
 struct Keypoint {
-  int joint = -1;        ///< joint index in the joint set
-  float x = 0.f, y = 0.f;  ///< pixel position in the colour image
-  float radius = 0.f;    ///< neighbourhood radius in pixels (Eq. 1)
-  float angle = 0.f;     ///< orientation in degrees, counter-clockwise (0 = upright person)
-  bool tracked = false;  ///< the tracker's state for this joint (I of SPS Eq. 2)
+  int joint = -1;                              ///< joint index in the joint set
+  float x = 0.f, y = 0.f;                      ///< pixel position in the colour image
+  float radius = 0.f;                          ///< neighbourhood radius in pixels (Eq. 1)
+  float angle = 0.f;                           ///< orientation in degrees, counter-clockwise (0 = upright person)
+  bool tracked = false;                        ///< the tracker's state for this joint (I of SPS Eq. 2)
   KeypointIssue issue = KeypointIssue::kNone;  ///< kNone when the keypoint is usable
 
   [[nodiscard]] bool usable() const noexcept { return issue == KeypointIssue::kNone; }

@@ -2,10 +2,9 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
-
-#include <Eigen/Core>
 
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/joint_set.hpp"

@@ -2,6 +2,7 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -9,8 +10,6 @@
 #include <optional>
 #include <string_view>
 #include <type_traits>
-
-#include <Eigen/Core>
 
 #include "reid/core/concepts.hpp"
 #include "reid/core/signature.hpp"

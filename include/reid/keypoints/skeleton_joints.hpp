@@ -3,14 +3,14 @@
 #pragma once
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string_view>
 
 #include "reid/core/camera.hpp"
-#include "reid/core/skeleton.hpp"
 #include "reid/core/keypoint.hpp"
+#include "reid/core/skeleton.hpp"
 
 namespace reid {
 

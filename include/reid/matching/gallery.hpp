@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 

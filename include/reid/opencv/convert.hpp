@@ -9,10 +9,9 @@
 // old name, kept as an alias (see below). OpenCV's own namespace is ::cv.
 
 #include <cstdint>
-#include <optional>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "reid/core/image_view.hpp"
 
@@ -31,10 +30,17 @@ namespace reid::opencv {
   if (m.empty() || m.depth() != CV_8U) return std::nullopt;
   PixelFormat f;
   switch (m.channels()) {
-    case 1: f = PixelFormat::kGray8; break;
-    case 3: f = PixelFormat::kBGR8; break;
-    case 4: f = PixelFormat::kBGRA8; break;
-    default: return std::nullopt;
+    case 1:
+      f = PixelFormat::kGray8;
+      break;
+    case 3:
+      f = PixelFormat::kBGR8;
+      break;
+    case 4:
+      f = PixelFormat::kBGRA8;
+      break;
+    default:
+      return std::nullopt;
   }
   return ImageView(m.data, m.cols, m.rows, f, static_cast<std::ptrdiff_t>(m.step[0]));
 }
@@ -55,11 +61,16 @@ struct CvColourCodes {
 };
 [[nodiscard]] constexpr CvColourCodes cv_colour_codes(PixelFormat f) noexcept {
   switch (f) {
-    case PixelFormat::kGray8: return {-1, -1};
-    case PixelFormat::kRGB8: return {cv::COLOR_RGB2GRAY, cv::COLOR_RGB2BGR};
-    case PixelFormat::kBGR8: return {cv::COLOR_BGR2GRAY, -1};
-    case PixelFormat::kRGBA8: return {cv::COLOR_RGBA2GRAY, cv::COLOR_RGBA2BGR};
-    case PixelFormat::kBGRA8: return {cv::COLOR_BGRA2GRAY, cv::COLOR_BGRA2BGR};
+    case PixelFormat::kGray8:
+      return {-1, -1};
+    case PixelFormat::kRGB8:
+      return {cv::COLOR_RGB2GRAY, cv::COLOR_RGB2BGR};
+    case PixelFormat::kBGR8:
+      return {cv::COLOR_BGR2GRAY, -1};
+    case PixelFormat::kRGBA8:
+      return {cv::COLOR_RGBA2GRAY, cv::COLOR_RGBA2BGR};
+    case PixelFormat::kBGRA8:
+      return {cv::COLOR_BGRA2GRAY, cv::COLOR_BGRA2BGR};
   }
   return {};
 }

@@ -18,10 +18,10 @@
 //   level by level from a full-resolution grey crop, using INTER_LINEAR_EXACT's documented
 //   fixed-point rule (OpenCV's bit-exactness test states the rule; OpenCV's coefficients are
 //   computed from the whole-level sizes). So every window pixel equals the whole-image pyramid
-//   pixel (the port: reid/opencv/detail/linear_exact_resize.hpp). Then OpenCV's own ORB is run once on a vertical stack of all the windows, with each
-//   keypoint at octave 0 in the middle of its window. That runs OpenCV's blur and sampling code.
-//   A window is 2 * (22 + 3) + 1 pixels wide: 22 covers the turned 31x31 pattern, 3 covers the
-//   7x7 blur. So no pixel from outside a window, or from a neighbouring window, reaches a sample.
+//   pixel (the port: reid/opencv/detail/linear_exact_resize.hpp). Then OpenCV's own ORB is run once on a vertical stack
+//   of all the windows, with each keypoint at octave 0 in the middle of its window. That runs OpenCV's blur and
+//   sampling code. A window is 2 * (22 + 3) + 1 pixels wide: 22 covers the turned 31x31 pattern, 3 covers the 7x7 blur.
+//   So no pixel from outside a window, or from a neighbouring window, reaches a sample.
 //
 // Scale (SPS Eq. 1 gives the radius r in pixels): the 31x31 patch at level L covers a radius of
 // about `patch_radius_px * s^L` full-resolution pixels. Level L is the closest level in log
@@ -78,17 +78,15 @@ struct OrbScratch {
   };
   struct Box {  // a group's level-L box, inclusive
     int level, x0, y0, x1, y1;
-    [[nodiscard]] long area() const noexcept {
-      return static_cast<long>(x1 - x0 + 1) * static_cast<long>(y1 - y0 + 1);
-    }
+    [[nodiscard]] long area() const noexcept { return static_cast<long>(x1 - x0 + 1) * static_cast<long>(y1 - y0 + 1); }
   };
   std::vector<cv::Size> level_size;
   std::vector<Job> jobs;
-  std::vector<Box> box;     ///< per job; the group's box at its leader
-  std::vector<int> group;   ///< leader (job index) of each job's group
+  std::vector<Box> box;    ///< per job; the group's box at its leader
+  std::vector<int> group;  ///< leader (job index) of each job's group
   std::vector<int> lo_x, hi_x, lo_y, hi_y;
   LevelWindow win[2];
-  cv::Mat stack_rows;       ///< the window stack; only its first rows are used
+  cv::Mat stack_rows;  ///< the window stack; only its first rows are used
   cv::Mat desc;
   std::vector<cv::KeyPoint> cv_kps;
 };
@@ -317,7 +315,8 @@ class Orb {
           const std::size_t at =
               static_cast<std::size_t>(b.cy - kOrbHalf + y - top.y0) * static_cast<std::size_t>(top.w) +
               static_cast<std::size_t>(b.cx - kOrbHalf - top.x0);
-          std::memcpy(s.stack_rows.ptr(slot * kOrbWindow + y), top.px.data() + at, static_cast<std::size_t>(kOrbWindow));
+          std::memcpy(s.stack_rows.ptr(slot * kOrbWindow + y), top.px.data() + at,
+                      static_cast<std::size_t>(kOrbWindow));
         }
         const Keypoint& k = kps[b.kp];
         s.cv_kps[j] = cv::KeyPoint(static_cast<float>(kOrbHalf), static_cast<float>(slot * kOrbWindow + kOrbHalf),

@@ -223,7 +223,8 @@ namespace reid::opencv {
       const double v = std::clamp(curve[k], 0.0, 1.0) * 100.0;
       const cv::Point p(x_of(static_cast<double>(k + 1)), y_of(v));
       run.push_back(p);
-      if (markers || n == 1) ::reid::opencv::detail::plot_marker(img, p, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
+      if (markers || n == 1)
+        ::reid::opencv::detail::plot_marker(img, p, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
     }
     flush();
   }
@@ -235,7 +236,8 @@ namespace reid::opencv {
     for (const auto& m : methods) {
       const double nauc = m.cmc.nauc * 100.0;
       const bool has = !m.cmc.curve.empty() && std::isfinite(nauc);
-      labels.push_back(::reid::opencv::detail::plot_printable(m.method) + " (" + (has ? ::reid::opencv::detail::plot_fixed(nauc, 2) : "n/a") + ")");
+      labels.push_back(::reid::opencv::detail::plot_printable(m.method) + " (" +
+                       (has ? ::reid::opencv::detail::plot_fixed(nauc, 2) : "n/a") + ")");
       const cv::Size ts = text_size(labels.back(), legend_scale, text_thick);
       text_w = std::max(text_w, ts.width);
       text_h = std::max(text_h, ts.height);
@@ -253,7 +255,8 @@ namespace reid::opencv {
       const cv::Scalar colour = cmc_plot_colour(i);
       cv::line(legend, {pad, cy}, {pad + sample, cy}, colour, line_thick, cv::LINE_AA);
       if (markers)
-        ::reid::opencv::detail::plot_marker(legend, {pad + sample / 2, cy}, static_cast<int>(i), marker, colour, std::max(1, px(1.5)));
+        ::reid::opencv::detail::plot_marker(legend, {pad + sample / 2, cy}, static_cast<int>(i), marker, colour,
+                                            std::max(1, px(1.5)));
       cv::putText(legend, labels[i], {pad + sample + gap, cy + text_h / 2}, font, legend_scale, black, text_thick,
                   cv::LINE_AA);
     }

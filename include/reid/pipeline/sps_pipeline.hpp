@@ -54,7 +54,7 @@ class SpsPipelineImpl {
   using skeleton_type = Skeleton<joint_set>;
 
   struct Setting {
-    int min_joints = 1;               ///< fewer rows than this: no signature (kTooFewJoints)
+    int min_joints = 1;                 ///< fewer rows than this: no signature (kTooFewJoints)
     bool reject_flagged_frames = true;  ///< skip frames flagged partly outside / too far (SPS fn. 7)
     /// Refuse an image whose size differs from the camera's (kImageSizeMismatch): the joints
     /// would be projected with the wrong intrinsics. A camera of size 0 x 0 is not checked.
@@ -147,13 +147,17 @@ class SpsPipelineImpl {
       if (s < 0 || !ex.described[static_cast<std::size_t>(s)]) continue;
       ex.signature.push_row(j, ex.rows.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(n));
     }
-    if (ex.signature.empty()) ex.status = Status::kNoUsableJoints;
-    else if (ex.signature.joints() < setting.min_joints) ex.status = Status::kTooFewJoints;
+    if (ex.signature.empty())
+      ex.status = Status::kNoUsableJoints;
+    else if (ex.signature.joints() < setting.min_joints)
+      ex.status = Status::kTooFewJoints;
     return ex.status;
   }
 
   /// An empty gallery configured for this pipeline's distance.
-  [[nodiscard]] gallery_type make_gallery(typename gallery_type::Setting s = {}) const { return gallery_type(s, distance); }
+  [[nodiscard]] gallery_type make_gallery(typename gallery_type::Setting s = {}) const {
+    return gallery_type(s, distance);
+  }
 };
 
 }  // namespace detail

@@ -23,10 +23,10 @@
 
 #include "reid/core/assert.hpp"
 #include "reid/core/camera.hpp"
+#include "reid/core/identity_scores.hpp"
 #include "reid/core/image_view.hpp"
 #include "reid/core/joint_set.hpp"
 #include "reid/core/skeleton.hpp"
-#include "reid/core/identity_scores.hpp"
 #include "reid/synth/detail/body.hpp"
 #include "reid/synth/detail/look.hpp"
 #include "reid/synth/detail/noise.hpp"
@@ -39,20 +39,20 @@ namespace reid::synth {
 
 /// What to generate. Every knob has a default; the defaults give a Kinect v1 at 640x480.
 struct Setting {
-  int identities = 10;              ///< N distinct people, ids 0..N-1
-  int width = 640, height = 480;    ///< image size; the focal length scales with the width (525 px at 640)
-  int frames = 20;                  ///< frames per sequence
-  std::uint64_t seed = 42;          ///< everything is a function of the seed
-  bool illumination_change = false; ///< probe sequences get another gain, colour cast, tone curve and light direction
-  bool occlusion = false;           ///< probe sequences get a counter or pillar in front of part of the body
-  bool back_views = false;          ///< probe sequences may turn away from the camera (views the gallery never shows)
-  float near_m = 1.6f;              ///< paths stay farther than this (feet leave the image below ~2 m)
-  float far_m = 3.5f;               ///< gallery sequences start here (SPS: the tracker is poor beyond 3.5 m)
-  float path_length_m = 2.0f;       ///< distance walked per sequence (the gait phase follows it)
-  float camera_height_m = 0.95f;    ///< level camera at this height above the floor (a robot's sensor)
-  float rgb_noise = 2.0f;           ///< standard deviation of the colour noise, grey levels
-  float depth_noise = 1.2e-3f;      ///< k of the depth noise sigma = k z^2 (metres)
-  bool background_depth = true;     ///< measure the room (floor, walls) too; false leaves 0 off the person and occluder
+  int identities = 10;               ///< N distinct people, ids 0..N-1
+  int width = 640, height = 480;     ///< image size; the focal length scales with the width (525 px at 640)
+  int frames = 20;                   ///< frames per sequence
+  std::uint64_t seed = 42;           ///< everything is a function of the seed
+  bool illumination_change = false;  ///< probe sequences get another gain, colour cast, tone curve and light direction
+  bool occlusion = false;            ///< probe sequences get a counter or pillar in front of part of the body
+  bool back_views = false;           ///< probe sequences may turn away from the camera (views the gallery never shows)
+  float near_m = 1.6f;               ///< paths stay farther than this (feet leave the image below ~2 m)
+  float far_m = 3.5f;                ///< gallery sequences start here (SPS: the tracker is poor beyond 3.5 m)
+  float path_length_m = 2.0f;        ///< distance walked per sequence (the gait phase follows it)
+  float camera_height_m = 0.95f;     ///< level camera at this height above the floor (a robot's sensor)
+  float rgb_noise = 2.0f;            ///< standard deviation of the colour noise, grey levels
+  float depth_noise = 1.2e-3f;       ///< k of the depth noise sigma = k z^2 (metres)
+  bool background_depth = true;  ///< measure the room (floor, walls) too; false leaves 0 off the person and occluder
 };
 
 /// Which of the two sequences of an identity.
@@ -60,11 +60,11 @@ enum class SequenceKind { kGallery, kProbe };
 
 /// One rendered RGB-D frame of one person.
 struct Frame {
-  Image rgb;     ///< PixelFormat::kRGB8, width x height
+  Image rgb;  ///< PixelFormat::kRGB8, width x height
   /// Metres along the optical axis (z), quantised to 1 mm, with noise growing as z^2;
   /// 0 = no measurement (only off the person when Setting::background_depth is false).
   DepthImage depth;
-  Image mask;    ///< PixelFormat::kGray8: 255 where the person is visible, 0 elsewhere (also under the occluder)
+  Image mask;  ///< PixelFormat::kGray8: 255 where the person is visible, 0 elsewhere (also under the occluder)
   /// Joints in the camera frame (metres, x right, y down, z forward), exact (no tracker noise);
   /// Left/Right are the person's own sides. States: kTracked when visible, kInferred when
   /// hidden by another body part or the occluder, kNotTracked when the joint projects outside

@@ -56,7 +56,8 @@ inline int gaussian_kernel(double sigma, std::vector<float>& k, std::vector<doub
 /// Separable Gaussian of `in` (w_in x h_in, row-major: the output region grown by m on every
 /// side) into `out` ((w_in - 2m) x (h_in - 2m)). `k` holds 2m + 1 taps, `tmp` at least
 /// h_in x (w_in - 2m) floats for the horizontal pass.
-inline void blur_separable(const float* in, int w_in, int h_in, const float* k, int m, float* tmp, float* out) noexcept {
+inline void blur_separable(const float* in, int w_in, int h_in, const float* k, int m, float* tmp,
+                           float* out) noexcept {
   const int w = w_in - 2 * m, h = h_in - 2 * m;
   const float* kc = k + m;  // centre tap
   for (int y = 0; y < h_in; ++y) {

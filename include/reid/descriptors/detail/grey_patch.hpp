@@ -117,8 +117,8 @@ struct GreyPatch {
 /// then smoothed by a Gaussian of `sigma` octave pixels (0: none; the blur's margins are
 /// read from outside the region, so the window equals the same region of the whole smoothed
 /// image). Preconditions: the image is not empty, 0 <= octave <= 30, the region not empty.
-inline GreyPatch grey_patch(const ImageView& im, int octave, const PixelRect& region, double sigma,
-                            GreyPatchScratch& s, Border border = Border::kReflect101) {
+inline GreyPatch grey_patch(const ImageView& im, int octave, const PixelRect& region, double sigma, GreyPatchScratch& s,
+                            Border border = Border::kReflect101) {
   const int o = octave;
   const int m = gaussian_kernel(sigma, s.kernel, s.taps);
   // Region of each level, from the octave down to full resolution: level k+1 pixel u needs

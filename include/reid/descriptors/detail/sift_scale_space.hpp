@@ -64,7 +64,9 @@ struct Job {
 }
 
 /// Margin (octave pixels) the residual Gaussian of (o, l) reads around a region.
-[[nodiscard]] inline int blur_margin(int o, int l) noexcept { return gaussian_radius(residual_sigma(o, l), kBlurSupport); }
+[[nodiscard]] inline int blur_margin(int o, int l) noexcept {
+  return gaussian_radius(residual_sigma(o, l), kBlurSupport);
+}
 
 /// The octave-o, layer-l image of OpenCV's SIFT pyramid over `region` (octave pixels), from
 /// the full-resolution grey values of its footprint: grey_patch with the residual blur.

@@ -6,12 +6,11 @@
 // drives the 20 Kinect v1 joints, and the round-cone primitives (one per body part) hung on
 // those joints.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 #include "reid/core/joint_set.hpp"
 #include "reid/synth/detail/random.hpp"
@@ -24,9 +23,23 @@ inline constexpr float kPi = 3.14159265358979f;
 
 /// Body parts; each is one primitive. kHair exists only for long-haired people.
 enum class Part : std::uint8_t {
-  kPelvis, kChest, kNeck, kHead, kHair,
-  kUpperArmL, kForearmL, kHandL, kUpperArmR, kForearmR, kHandR,
-  kThighL, kShinL, kShoeL, kThighR, kShinR, kShoeR
+  kPelvis,
+  kChest,
+  kNeck,
+  kHead,
+  kHair,
+  kUpperArmL,
+  kForearmL,
+  kHandL,
+  kUpperArmR,
+  kForearmR,
+  kHandR,
+  kThighL,
+  kShinL,
+  kShoeL,
+  kThighR,
+  kShinR,
+  kShoeR
 };
 inline constexpr int kMaxParts = 17;
 
@@ -88,8 +101,8 @@ struct BodyShape {
 /// Largest difference (metres) between two bodies in a length a skeleton shows: shoulder width,
 /// leg, arm or HipCenter-to-Head length.
 [[nodiscard]] inline float body_difference(const BodyShape& a, const BodyShape& b) noexcept {
-  return std::max({2.f * std::fabs(a.shoulder_half - b.shoulder_half),
-                   std::fabs(a.thigh + a.shin - b.thigh - b.shin), std::fabs(a.upper_arm + a.forearm - b.upper_arm - b.forearm),
+  return std::max({2.f * std::fabs(a.shoulder_half - b.shoulder_half), std::fabs(a.thigh + a.shin - b.thigh - b.shin),
+                   std::fabs(a.upper_arm + a.forearm - b.upper_arm - b.forearm),
                    std::fabs(a.spine_low + a.spine_high + a.neck_head - b.spine_low - b.spine_high - b.neck_head)});
 }
 
@@ -101,17 +114,17 @@ struct Primitive {
   Vec3 scale = Vec3::Ones();                        ///< metric length of one local unit along x, y, z
   RoundCone cone;
   Part part = Part::kPelvis;
-  float axial_offset = 0.f;   ///< texture axial coordinate at the local origin (metres)
-  float circumference = 0.f;  ///< nominal girth for wrapping textures (metres)
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< camera-frame bounding box
+  float axial_offset = 0.f;                         ///< texture axial coordinate at the local origin (metres)
+  float circumference = 0.f;                        ///< nominal girth for wrapping textures (metres)
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();        ///< camera-frame bounding box
   Vec3 end_a = Vec3::Zero(), end_b = Vec3::Zero();  ///< camera-frame centres of the two spheres
   float r_max = 0.f;                                ///< radius of a ball around each centre that holds the sphere
 };
 
 /// Places a round cone from `a` along `axis` (unit) for `length`, radii ra at a and rb at the far
 /// end, the local x axis as close to `hint` as possible, and per-axis scale `s`.
-[[nodiscard]] inline Primitive make_primitive(const Vec3& a, const Vec3& axis, float length, const Vec3& hint,
-                                              float ra, float rb, const Vec3& s, Part part, float axial_offset,
+[[nodiscard]] inline Primitive make_primitive(const Vec3& a, const Vec3& axis, float length, const Vec3& hint, float ra,
+                                              float rb, const Vec3& s, Part part, float axial_offset,
                                               float circumference) {
   Primitive p;
   const Vec3 z = axis.normalized();
@@ -146,8 +159,8 @@ struct Primitive {
 /// pi/2 walks to the image right, pi walks away.
 struct Placement {
   Vec3 root = Vec3::Zero();  ///< floor point under HipCenter, camera frame (y down)
-  float heading = 0.f;     ///< rotation about the vertical axis, radians
-  float phase = 0.f;       ///< gait phase of the left leg, radians (0 = left heel strike)
+  float heading = 0.f;       ///< rotation about the vertical axis, radians
+  float phase = 0.f;         ///< gait phase of the left leg, radians (0 = left heel strike)
 };
 
 /// The posed body: joints (camera frame) and primitives.
@@ -195,7 +208,9 @@ namespace gait {
   j[J::kHead] = j[J::kShoulderCenter] + b.neck_head * neck_dir;
   const float twist = 0.07f * cL;  // shoulders counter-rotate with the arms
 
-  struct Leg { Vec3 heel, toe, shin_dir, foot_dir, perp; };
+  struct Leg {
+    Vec3 heel, toe, shin_dir, foot_dir, perp;
+  };
   std::array<Leg, 2> legs;
   const float shoe_v = 0.75f, r_heel = 0.046f, r_toe = 0.041f;
   for (int side = 0; side < 2; ++side) {  // 0 left, 1 right
@@ -230,11 +245,12 @@ namespace gait {
     const float abd = 0.1f;
     const int sh = side == 0 ? J::kShoulderLeft : J::kShoulderRight, el = side == 0 ? J::kElbowLeft : J::kElbowRight;
     const int wr = side == 0 ? J::kWristLeft : J::kWristRight, ha = side == 0 ? J::kHandLeft : J::kHandRight;
-    j[static_cast<std::size_t>(sh)] = j[J::kShoulderCenter] +
-                                      Vec3(s * b.shoulder_half * std::cos(twist), -0.025f, s * b.shoulder_half * std::sin(twist));
+    j[static_cast<std::size_t>(sh)] = j[J::kShoulderCenter] + Vec3(s * b.shoulder_half * std::cos(twist), -0.025f,
+                                                                   s * b.shoulder_half * std::sin(twist));
     const Vec3 up_dir(s * std::sin(abd), -std::cos(abd) * std::cos(sig), std::cos(abd) * std::sin(sig));
     j[static_cast<std::size_t>(el)] = j[static_cast<std::size_t>(sh)] + b.upper_arm * up_dir;
-    const Vec3 fo_dir(s * 0.6f * std::sin(abd), -std::cos(abd) * std::cos(sig + eps), std::cos(abd) * std::sin(sig + eps));
+    const Vec3 fo_dir(s * 0.6f * std::sin(abd), -std::cos(abd) * std::cos(sig + eps),
+                      std::cos(abd) * std::sin(sig + eps));
     j[static_cast<std::size_t>(wr)] = j[static_cast<std::size_t>(el)] + b.forearm * fo_dir.normalized();
     const Vec3 ha_dir(s * 0.4f * std::sin(abd), -std::cos(sig + eps + 0.12f), std::sin(sig + eps + 0.12f));
     j[static_cast<std::size_t>(ha)] = j[static_cast<std::size_t>(wr)] + b.hand * ha_dir.normalized();
@@ -272,26 +288,27 @@ namespace gait {
   const Vec3 chest_x(std::cos(twist), 0.f, std::sin(twist));
   const float torso_circ = 2.f * kPi * b.waist_half * (1.f + b.depth_ratio) * 0.5f;
   const Vec3 pelvis_a = hc + Vec3(0.f, -b.hip_drop - 0.02f, 0.f);
-  const int i_pelvis = add(pelvis_a, j[J::kSpine], X, b.pelvis_half, b.waist_half, Vec3(1.f, b.depth_ratio * 1.08f, 0.45f),
-                           Part::kPelvis, -(b.hip_drop + 0.02f), torso_circ);
-  const int i_chest = add(j[J::kSpine], j[J::kShoulderCenter] + Vec3(0.f, -0.01f, 0.f), chest_x, b.waist_half,
-                          b.shoulder_half + 0.03f, Vec3(1.f, b.depth_ratio, 0.36f), Part::kChest, b.spine_low, torso_circ);
+  const int i_pelvis = add(pelvis_a, j[J::kSpine], X, b.pelvis_half, b.waist_half,
+                           Vec3(1.f, b.depth_ratio * 1.08f, 0.45f), Part::kPelvis, -(b.hip_drop + 0.02f), torso_circ);
+  const int i_chest =
+      add(j[J::kSpine], j[J::kShoulderCenter] + Vec3(0.f, -0.01f, 0.f), chest_x, b.waist_half, b.shoulder_half + 0.03f,
+          Vec3(1.f, b.depth_ratio, 0.36f), Part::kChest, b.spine_low, torso_circ);
   const Vec3 head_c = j[J::kHead];
-  const int i_neck = add(j[J::kShoulderCenter] - 0.02f * chest_dir, head_c - 0.05f * neck_dir, X, b.r_neck, b.r_neck * 0.95f,
-                         Vec3(1.f, 1.f, 1.f), Part::kNeck, 0.f, 2.f * kPi * b.r_neck);
+  const int i_neck = add(j[J::kShoulderCenter] - 0.02f * chest_dir, head_c - 0.05f * neck_dir, X, b.r_neck,
+                         b.r_neck * 0.95f, Vec3(1.f, 1.f, 1.f), Part::kNeck, 0.f, 2.f * kPi * b.r_neck);
   // Ellipsoidal head: a sphere of radius head_radii.x scaled along y (front) and z (up).
   const Vec3 hr = b.head_radii;
   const int i_head = [&] {
     const Vec3 a = W(head_c + Vec3(0.f, 0.f, 0.01f) + lift);
     pose.parts[static_cast<std::size_t>(pose.count++)] =
-        make_primitive(a, Wd(neck_dir), 0.f, Wd(X), hr.x(), hr.x(), Vec3(1.f, hr.y() / hr.x(), hr.z() / hr.x()), Part::kHead,
-                       0.f, 2.f * kPi * hr.x());
+        make_primitive(a, Wd(neck_dir), 0.f, Wd(X), hr.x(), hr.x(), Vec3(1.f, hr.y() / hr.x(), hr.z() / hr.x()),
+                       Part::kHead, 0.f, 2.f * kPi * hr.x());
     return pose.count - 1;
   }();
   int i_hair = -1;
   if (b.long_hair) {
-    i_hair = add(head_c + Vec3(0.f, 0.02f, -0.035f), head_c + Vec3(0.f, -0.17f, -0.06f), X, hr.x() * 1.08f, hr.x() * 0.95f,
-                 Vec3(1.f, 0.55f, 1.f), Part::kHair, 0.f, 2.f * kPi * hr.x());
+    i_hair = add(head_c + Vec3(0.f, 0.02f, -0.035f), head_c + Vec3(0.f, -0.17f, -0.06f), X, hr.x() * 1.08f,
+                 hr.x() * 0.95f, Vec3(1.f, 0.55f, 1.f), Part::kHair, 0.f, 2.f * kPi * hr.x());
   }
   std::array<int, 2> i_ua{}, i_fa{}, i_hand{}, i_th{}, i_sh{}, i_shoe{};
   for (int side = 0; side < 2; ++side) {
@@ -311,11 +328,11 @@ namespace gait {
                      left ? Part::kHandL : Part::kHandR, 0.f, 0.15f);
     i_th[sd] = add(j[hp], j[kn], X, b.r_thigh, b.r_knee, Vec3(1.f, 1.f, 1.f), left ? Part::kThighL : Part::kThighR, 0.f,
                    leg_circ);
-    i_sh[sd] = add(j[kn], j[an], X, b.r_knee * 0.95f, b.r_ankle, Vec3(1.f, 1.f, 1.f), left ? Part::kShinL : Part::kShinR,
-                   b.thigh, leg_circ);
+    i_sh[sd] = add(j[kn], j[an], X, b.r_knee * 0.95f, b.r_ankle, Vec3(1.f, 1.f, 1.f),
+                   left ? Part::kShinL : Part::kShinR, b.thigh, leg_circ);
     const Leg& L = legs[sd];
-    i_shoe[sd] = add(L.heel, L.toe, X, r_heel, r_toe, Vec3(0.9f, shoe_v, 1.f), left ? Part::kShoeL : Part::kShoeR, 0.f,
-                     0.3f);
+    i_shoe[sd] =
+        add(L.heel, L.toe, X, r_heel, r_toe, Vec3(0.9f, shoe_v, 1.f), left ? Part::kShoeL : Part::kShoeR, 0.f, 0.3f);
   }
   auto bit = [](int i) { return i < 0 ? 0u : (1u << static_cast<unsigned>(i)); };
   pose.own[J::kHipCenter] = bit(i_pelvis);

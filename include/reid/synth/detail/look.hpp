@@ -6,13 +6,12 @@
 // the coordinates of the body surface (along each part's axis and around it), so the texture
 // moves with the body and is the same on every frame.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "reid/synth/detail/body.hpp"
 #include "reid/synth/detail/random.hpp"
@@ -25,7 +24,9 @@ namespace reid::synth::detail {
   return {lin((hex >> 16) & 0xFFu), lin((hex >> 8) & 0xFFu), lin(hex & 0xFFu)};
 }
 
-[[nodiscard]] inline float luminance(const Vec3& c) noexcept { return 0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z(); }
+[[nodiscard]] inline float luminance(const Vec3& c) noexcept {
+  return 0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z();
+}
 
 /// Grey level (0..255) of a linear albedo in full light, as descriptors see it: the 1/2.2 tone
 /// curve, then the RGB2GRAY weights of ImageView::gray.
@@ -41,8 +42,10 @@ inline constexpr std::array<std::uint32_t, 18> kShirtPalette = {
 inline constexpr std::array<std::uint32_t, 9> kTrousersPalette = {0x3B5A85, 0x26344F, 0x1C1C1C, 0x6E6E6E, 0xB8A07A,
                                                                   0x5C4330, 0x232B45, 0x5A5E3A, 0x7F9CC0};
 inline constexpr std::array<std::uint32_t, 5> kSkinPalette = {0xF1C8A8, 0xE0AC85, 0xC68B65, 0x8D5A3B, 0x5C3A26};
-inline constexpr std::array<std::uint32_t, 6> kHairPalette = {0x1B1410, 0x3B2416, 0x6B4423, 0xC9A15A, 0x8E8E8E, 0x8C3B1F};
-inline constexpr std::array<std::uint32_t, 6> kShoePalette = {0xF2F2F2, 0x1E1E1E, 0x5B3A22, 0x777777, 0xB22222, 0x2A4D8F};
+inline constexpr std::array<std::uint32_t, 6> kHairPalette = {0x1B1410, 0x3B2416, 0x6B4423,
+                                                              0xC9A15A, 0x8E8E8E, 0x8C3B1F};
+inline constexpr std::array<std::uint32_t, 6> kShoePalette = {0xF2F2F2, 0x1E1E1E, 0x5B3A22,
+                                                              0x777777, 0xB22222, 0x2A4D8F};
 
 /// Fabric patterns.
 enum class Pattern : std::uint8_t { kMarl, kStripes, kChecks, kDots, kBlotches, kDenim };
@@ -79,7 +82,7 @@ struct Look {
   Vec3 skin = Vec3::Zero(), hair = Vec3::Zero(), shoe = Vec3::Zero(), sole = Vec3::Zero(), sock = Vec3::Zero();
   Vec3 belt_colour = Vec3::Zero(), lips = Vec3::Zero();
   float hairline_front = 0.45f, hairline_back = -0.2f;  ///< head-normal heights where hair starts
-  std::uint32_t noise = 0;                               ///< seed of the fabric noise
+  std::uint32_t noise = 0;                              ///< seed of the fabric noise
 };
 
 /// A random garment; `colour` < 0 picks c0 from the palette at random.
@@ -120,7 +123,9 @@ template <std::size_t N>
       break;
     case Pattern::kDenim:
     case Pattern::kMarl:
-    case Pattern::kBlotches: g.period = 0.05f; break;
+    case Pattern::kBlotches:
+      g.period = 0.05f;
+      break;
   }
   return g;
 }
@@ -130,12 +135,32 @@ template <std::size_t N>
 [[nodiscard]] inline float pattern_contrast(const Garment& g) {
   float w0 = 1.f, w1 = 0.f, w2 = 0.f;
   switch (g.pattern) {
-    case Pattern::kStripes: w1 = g.duty; w2 = g.duty2; w0 = 1.f - w1 - w2; break;
-    case Pattern::kChecks: w2 = g.duty * g.duty; w1 = 2.f * g.duty * (1.f - g.duty); w0 = 1.f - w1 - w2; break;
-    case Pattern::kDots: w1 = 0.25f * kPi * g.duty * g.duty; w0 = 1.f - w1; break;
-    case Pattern::kBlotches: w0 = 0.35f; w1 = 0.3f; w2 = 0.35f; break;
-    case Pattern::kMarl: w0 = 0.7f; w1 = 0.3f; break;
-    case Pattern::kDenim: w0 = 1.f; break;
+    case Pattern::kStripes:
+      w1 = g.duty;
+      w2 = g.duty2;
+      w0 = 1.f - w1 - w2;
+      break;
+    case Pattern::kChecks:
+      w2 = g.duty * g.duty;
+      w1 = 2.f * g.duty * (1.f - g.duty);
+      w0 = 1.f - w1 - w2;
+      break;
+    case Pattern::kDots:
+      w1 = 0.25f * kPi * g.duty * g.duty;
+      w0 = 1.f - w1;
+      break;
+    case Pattern::kBlotches:
+      w0 = 0.35f;
+      w1 = 0.3f;
+      w2 = 0.35f;
+      break;
+    case Pattern::kMarl:
+      w0 = 0.7f;
+      w1 = 0.3f;
+      break;
+    case Pattern::kDenim:
+      w0 = 1.f;
+      break;
   }
   const float g0 = display_grey(g.c0), g1 = display_grey(g.c1), g2 = display_grey(g.c2);
   const float m = w0 * g0 + w1 * g1 + w2 * g2;
@@ -147,12 +172,13 @@ template <std::size_t N>
 [[nodiscard]] inline Look make_look(Rng& r, const std::vector<Look>& previous) {
   Look L;
   const bool share = !previous.empty() && r.chance(0.35f);
-  const int shared_colour = share ? previous[static_cast<std::size_t>(r.below(static_cast<int>(previous.size())))].shirt.colour : -1;
+  const int shared_colour =
+      share ? previous[static_cast<std::size_t>(r.below(static_cast<int>(previous.size())))].shirt.colour : -1;
   for (int attempt = 0; attempt < 64; ++attempt) {
     const float u = r.uniform();
-    const Pattern p = u < 0.14f ? Pattern::kMarl
-                      : u < 0.5f ? Pattern::kStripes
-                      : u < 0.7f ? Pattern::kChecks
+    const Pattern p = u < 0.14f   ? Pattern::kMarl
+                      : u < 0.5f  ? Pattern::kStripes
+                      : u < 0.7f  ? Pattern::kChecks
                       : u < 0.85f ? Pattern::kDots
                                   : Pattern::kBlotches;
     L.shirt = make_garment(r, kShirtPalette, attempt < 32 ? shared_colour : -1, p);
@@ -258,24 +284,40 @@ template <std::size_t N>
   const float u = x, v = z - pr.height, h = 0.5f * pr.size;
   if (std::fabs(u) > pr.size || std::fabs(v) > pr.size) return false;
   switch (pr.shape) {
-    case PrintShape::kNone: return false;
+    case PrintShape::kNone:
+      return false;
     case PrintShape::kDisc:
-      if (u * u + v * v < h * h) { out = (u * u + v * v < 0.3f * h * h) ? pr.c1 : pr.c0; return true; }
+      if (u * u + v * v < h * h) {
+        out = (u * u + v * v < 0.3f * h * h) ? pr.c1 : pr.c0;
+        return true;
+      }
       return false;
     case PrintShape::kRing: {
       const float r2 = u * u + v * v;
-      if (r2 < h * h && r2 > 0.45f * h * h) { out = pr.c0; return true; }
-      if (r2 < 0.12f * h * h) { out = pr.c0; return true; }
+      if (r2 < h * h && r2 > 0.45f * h * h) {
+        out = pr.c0;
+        return true;
+      }
+      if (r2 < 0.12f * h * h) {
+        out = pr.c0;
+        return true;
+      }
       return false;
     }
     case PrintShape::kStar: {
       const float r = std::sqrt(u * u + v * v);
       const float a = fract(fast_atan2(u, v) * (5.f / (2.f * kPi))) - 0.5f;
-      if (r < h * (0.42f + 0.58f * (1.f - 2.f * std::fabs(a)))) { out = pr.c0; return true; }
+      if (r < h * (0.42f + 0.58f * (1.f - 2.f * std::fabs(a)))) {
+        out = pr.c0;
+        return true;
+      }
       return false;
     }
     case PrintShape::kDiamond:
-      if (std::fabs(u) + std::fabs(v) < h) { out = std::fabs(u) + std::fabs(v) < 0.5f * h ? pr.c1 : pr.c0; return true; }
+      if (std::fabs(u) + std::fabs(v) < h) {
+        out = std::fabs(u) + std::fabs(v) < 0.5f * h ? pr.c1 : pr.c0;
+        return true;
+      }
       return false;
     case PrintShape::kText: {
       const float cell = pr.size * 0.075f;  // 4 glyphs of 3x5 cells with one-cell gaps
@@ -284,11 +326,17 @@ template <std::size_t N>
       const int glyph = cx / 4, col = cx % 4;
       if (col == 3) return false;
       const std::uint32_t bits = hash32(pr.glyphs + static_cast<std::uint32_t>(glyph) * 0x9E3779B9u);
-      if ((bits >> static_cast<unsigned>(cy * 3 + col)) & 1u) { out = pr.c0; return true; }
+      if ((bits >> static_cast<unsigned>(cy * 3 + col)) & 1u) {
+        out = pr.c0;
+        return true;
+      }
       return false;
     }
     case PrintShape::kBand:
-      if (std::fabs(v) < 0.22f * pr.size) { out = std::fabs(v) < 0.16f * pr.size ? pr.c0 : pr.c1; return true; }
+      if (std::fabs(v) < 0.22f * pr.size) {
+        out = std::fabs(v) < 0.16f * pr.size ? pr.c0 : pr.c1;
+        return true;
+      }
       return false;
   }
   return false;
@@ -298,7 +346,8 @@ template <std::size_t N>
 [[nodiscard]] inline Vec3 head_albedo(const Look& L, const Vec3& n, const Vec3& p) noexcept {
   const float front = smoothstep(-0.35f, 0.55f, n.y());
   const float thr = lerp(L.hairline_back, L.hairline_front, front) + 0.12f * n.x() * n.x();
-  if (n.z() > thr) return L.hair * (0.7f + 0.6f * value_noise(p.x() * 90.f, p.y() * 25.f, p.z() * 90.f, L.noise ^ 0x4A1Eu));
+  if (n.z() > thr)
+    return L.hair * (0.7f + 0.6f * value_noise(p.x() * 90.f, p.y() * 25.f, p.z() * 90.f, L.noise ^ 0x4A1Eu));
   Vec3 c = L.skin * (0.94f + 0.12f * value_noise(p.x() * 30.f, p.y() * 30.f, p.z() * 30.f, L.noise));
   if (n.y() > 0.6f) {
     const float ex = std::fabs(n.x()) - 0.34f;

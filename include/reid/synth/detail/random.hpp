@@ -66,20 +66,25 @@ class Rng {
 
 /// Hash of a 3D lattice point, uniform in [0, 1).
 [[nodiscard]] inline float lattice01(int x, int y, int z, std::uint32_t seed) noexcept {
-  const std::uint32_t h = hash32(static_cast<std::uint32_t>(x) * 0x8DA6B343u ^ static_cast<std::uint32_t>(y) * 0xD8163841u ^
-                                 static_cast<std::uint32_t>(z) * 0xCB1AB31Fu ^ seed);
+  const std::uint32_t h =
+      hash32(static_cast<std::uint32_t>(x) * 0x8DA6B343u ^ static_cast<std::uint32_t>(y) * 0xD8163841u ^
+             static_cast<std::uint32_t>(z) * 0xCB1AB31Fu ^ seed);
   return static_cast<float>(h >> 8) * 0x1.0p-24f;
 }
 
 /// Hash of a 2D lattice point, uniform in [0, 1).
-[[nodiscard]] inline float lattice01(int x, int y, std::uint32_t seed) noexcept { return lattice01(x, y, 0x51ED, seed); }
+[[nodiscard]] inline float lattice01(int x, int y, std::uint32_t seed) noexcept {
+  return lattice01(x, y, 0x51ED, seed);
+}
 
 [[nodiscard]] inline int floor_int(float x) noexcept { return static_cast<int>(std::floor(x)); }
 [[nodiscard]] inline float fract(float x) noexcept { return x - std::floor(x); }
 [[nodiscard]] inline float smooth01(float t) noexcept { return t * t * (3.f - 2.f * t); }
 [[nodiscard]] inline float lerp(float a, float b, float t) noexcept { return a + (b - a) * t; }
 [[nodiscard]] inline float clamp01(float x) noexcept { return x < 0.f ? 0.f : (x > 1.f ? 1.f : x); }
-[[nodiscard]] inline float smoothstep(float e0, float e1, float x) noexcept { return smooth01(clamp01((x - e0) / (e1 - e0))); }
+[[nodiscard]] inline float smoothstep(float e0, float e1, float x) noexcept {
+  return smooth01(clamp01((x - e0) / (e1 - e0)));
+}
 
 /// Trilinear value noise in [0, 1) with smoothstep fade; the lattice has unit spacing.
 [[nodiscard]] inline float value_noise(float x, float y, float z, std::uint32_t seed) noexcept {

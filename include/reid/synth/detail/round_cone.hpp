@@ -7,11 +7,10 @@
 // hand or an ellipsoidal head. Rays are intersected analytically, so silhouettes are exact
 // at any image size.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-
-#include <Eigen/Core>
 
 namespace reid::synth::detail {
 
@@ -64,7 +63,8 @@ struct RoundCone {
 /// ray into a convex hull of two balls lies on one ball or on the tangent cone between the
 /// tangent circles, and every point of either ball lies in the hull, so the entry is the
 /// smallest of the two sphere hits and the valid cone-body hits.
-[[nodiscard]] inline ConeHit intersect(const RoundCone& c, const Eigen::Vector3f& o, const Eigen::Vector3f& d) noexcept {
+[[nodiscard]] inline ConeHit intersect(const RoundCone& c, const Eigen::Vector3f& o,
+                                       const Eigen::Vector3f& d) noexcept {
   ConeHit hit;
   const float dd = d.squaredNorm();
   const float ta = sphere_hit(o, d, dd, 0.f, c.ra);
@@ -104,14 +104,16 @@ struct RoundCone {
 /// Outward unit normal of the round cone at a surface point q of region r (local frame).
 [[nodiscard]] inline Eigen::Vector3f normal_at(const RoundCone& c, const Eigen::Vector3f& q, ConeRegion r) noexcept {
   switch (r) {
-    case ConeRegion::kCapB: return Eigen::Vector3f(q.x(), q.y(), q.z() - c.h) / c.rb;
+    case ConeRegion::kCapB:
+      return Eigen::Vector3f(q.x(), q.y(), q.z() - c.h) / c.rb;
     case ConeRegion::kBody: {
       const float rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
       if (rho < 1e-9f) return Eigen::Vector3f::UnitZ();
       return Eigen::Vector3f(c.cos_a * q.x() / rho, c.cos_a * q.y() / rho, c.sin_a);
     }
     case ConeRegion::kCapA:
-    case ConeRegion::kNone: break;
+    case ConeRegion::kNone:
+      break;
   }
   return q / c.ra;
 }

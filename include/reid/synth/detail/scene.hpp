@@ -6,14 +6,13 @@
 // level camera, the lighting and tone curve of a sequence, the probe occluder, and the paths
 // people walk.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "reid/synth/detail/body.hpp"
 #include "reid/synth/detail/look.hpp"
@@ -79,7 +78,8 @@ struct ToneCurve {
     const int i = static_cast<int>(f);
     if (i >= kSize) return lut[kSize];
     const float w = f - static_cast<float>(i);
-    return lut[static_cast<std::size_t>(i)] + w * (lut[static_cast<std::size_t>(i) + 1] - lut[static_cast<std::size_t>(i)]);
+    return lut[static_cast<std::size_t>(i)] +
+           w * (lut[static_cast<std::size_t>(i) + 1] - lut[static_cast<std::size_t>(i)]);
   }
 };
 
@@ -128,7 +128,7 @@ struct Room {
 
 /// Surface of the room hit by a pixel ray.
 struct RoomHit {
-  float z = 0.f;      ///< depth (metres)
+  float z = 0.f;  ///< depth (metres)
   Vec3 albedo = Vec3::Zero(), normal = Vec3::Zero();
   bool floor = false;
 };
@@ -139,10 +139,22 @@ struct RoomHit {
   RoomHit h;
   float t = m.back_z;
   int surface = 0;  // 0 back, 1 floor, 2 ceiling, 3 left, 4 right
-  if (yp > 1e-6f && m.floor_y / yp < t) { t = m.floor_y / yp; surface = 1; }
-  if (yp < -1e-6f && m.ceiling_y / yp < t) { t = m.ceiling_y / yp; surface = 2; }
-  if (xp < -1e-6f && -m.half_width / xp < t) { t = -m.half_width / xp; surface = 3; }
-  if (xp > 1e-6f && m.half_width / xp < t) { t = m.half_width / xp; surface = 4; }
+  if (yp > 1e-6f && m.floor_y / yp < t) {
+    t = m.floor_y / yp;
+    surface = 1;
+  }
+  if (yp < -1e-6f && m.ceiling_y / yp < t) {
+    t = m.ceiling_y / yp;
+    surface = 2;
+  }
+  if (xp < -1e-6f && -m.half_width / xp < t) {
+    t = -m.half_width / xp;
+    surface = 3;
+  }
+  if (xp > 1e-6f && m.half_width / xp < t) {
+    t = m.half_width / xp;
+    surface = 4;
+  }
   const float x = xp * t, y = yp * t, z = t;
   const float height = m.floor_y - y;  // above the floor
   h.z = z;
@@ -181,9 +193,10 @@ struct RoomHit {
       h.normal = Vec3(surface == 3 ? 1.f : -1.f, 0.f, 0.f);
       h.albedo = m.side * (0.93f + 0.1f * value_noise(z * 6.f, height * 6.f, m.seed ^ 0x5Du));
       if (surface == 4 && std::fabs(z - m.window_z) < 0.6f && height > 0.9f && height < 2.1f) {
-        h.albedo = (std::fabs(z - m.window_z) > 0.56f || std::fabs(height - 1.5f) > 0.56f || std::fabs(z - m.window_z) < 0.02f)
-                       ? srgb(0xDDDDDD)
-                       : srgb(0xA9C7E0) * 1.4f;
+        h.albedo =
+            (std::fabs(z - m.window_z) > 0.56f || std::fabs(height - 1.5f) > 0.56f || std::fabs(z - m.window_z) < 0.02f)
+                ? srgb(0xDDDDDD)
+                : srgb(0xA9C7E0) * 1.4f;
       }
       if (height < 0.1f) h.albedo = m.skirting;
       break;
@@ -193,7 +206,8 @@ struct RoomHit {
       h.albedo = m.wall * (0.93f + 0.1f * value_noise(x * 5.f, height * 5.f, m.seed ^ 0xAAu));
       if (x > m.door_x && x < m.door_x + m.door_w && height < 2.05f) {
         const bool frame = x < m.door_x + 0.05f || x > m.door_x + m.door_w - 0.05f || height > 2.0f;
-        h.albedo = frame ? srgb(0xE0E0E0) : m.door * (0.85f + 0.3f * value_noise(x * 60.f, height * 4.f, m.seed ^ 0xD0u));
+        h.albedo =
+            frame ? srgb(0xE0E0E0) : m.door * (0.85f + 0.3f * value_noise(x * 60.f, height * 4.f, m.seed ^ 0xD0u));
         if (!frame && std::fabs(x - (m.door_x + m.door_w - 0.12f)) < 0.04f && std::fabs(height - 1.0f) < 0.02f)
           h.albedo = srgb(0xC0C0C0);  // handle
       } else if (x > m.poster_x && x < m.poster_x + m.poster_w && height > m.poster_y0 &&
@@ -237,7 +251,10 @@ struct Occluder {
     }
     float a = lo[k] / d[k], b = hi[k] / d[k];
     if (a > b) std::swap(a, b);
-    if (a > t0) { t0 = a; axis = k; }
+    if (a > t0) {
+      t0 = a;
+      axis = k;
+    }
     t1 = std::min(t1, b);
     if (t0 > t1) return std::numeric_limits<float>::infinity();
   }
@@ -326,7 +343,6 @@ struct PathLimits {
   return p;
 }
 
-
 /// The probe occluder for `path`: usually a counter between the camera and the whole path
 /// (hides the legs), sometimes a pillar the person passes behind half-way.
 [[nodiscard]] inline Occluder make_occluder(Rng& r, const Path& path, const Room& room) {
@@ -377,8 +393,10 @@ struct PathLimits {
   // Wooden counter: grain along x, a darker top edge.
   const float grain = value_noise(x.x() * 4.f, x.y() * 60.f + x.z() * 60.f, o.seed);
   Vec3 c = o.colour * (0.75f + 0.4f * grain);
-  if (axis == 1) c *= 1.15f;
-  else if (x.y() - o.lo.y() < 0.04f) c *= 0.6f;
+  if (axis == 1)
+    c *= 1.15f;
+  else if (x.y() - o.lo.y() < 0.04f)
+    c *= 0.6f;
   return c;
 }
 
