@@ -2,8 +2,8 @@
 // Copyright (c) 2026 the reid developers
 
 // reid::flann::FlannGallery against the brute-force oracle reid::Gallery. This TU replaces the
-// global operator new to count the allocations of the calling thread (only while a
-// thread-local flag is set), to measure the steady state of match().
+// global operator new (tests/support/allocation_counter.hpp) to count the allocations of the
+// calling thread, to measure the steady state of match().
 
 #include <gtest/gtest.h>
 
@@ -22,29 +22,8 @@
 
 #include "reid/flann/flann_gallery.hpp"
 #include "reid/matching/gallery.hpp"
+#include "support/allocation_counter.hpp"  // replaces operator new in this program
 #include "support/splitmix.hpp"
-
-namespace {
-thread_local bool t_counting = false;        // count this thread's allocations?
-thread_local std::size_t t_allocations = 0;  // counted so far
-}  // namespace
-
-// Out of line, so that g++ does not pair the inlined free() with the standard operator new
-// (-Wmismatched-new-delete): the replacements below do allocate with malloc.
-[[gnu::noinline]] static void* counted_alloc(std::size_t n, std::size_t align) {
-  if (t_counting) ++t_allocations;
-  void* p = align == 0 ? std::malloc(n == 0 ? 1 : n) : std::aligned_alloc(align, (n / align + 1) * align);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-[[gnu::noinline]] static void counted_free(void* p) noexcept { std::free(p); }
-
-void* operator new(std::size_t n) { return counted_alloc(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
 
 namespace {
 
@@ -546,12 +525,11 @@ double allocations_per_match(const G& g, const std::vector<Sig>& probes) {
   IdentityScores out;
   for (const auto& p : probes) EXPECT_EQ(g.match(p, out), Status::kOk);
   constexpr int kRounds = 5;
-  t_allocations = 0;
-  t_counting = true;
-  for (int r = 0; r < kRounds; ++r)
-    for (const auto& p : probes) (void)g.match(p, out);
-  t_counting = false;
-  return static_cast<double>(t_allocations) / static_cast<double>(kRounds * probes.size());
+  const std::size_t n = reid::test::allocations_of([&] {
+    for (int r = 0; r < kRounds; ++r)
+      for (const auto& p : probes) (void)g.match(p, out);
+  });
+  return static_cast<double>(n) / static_cast<double>(kRounds * probes.size());
 }
 
 /// A gallery of 50 identities x 4 signatures and 10 probes (on `probe_mask`) for allocation counts.
@@ -586,11 +564,9 @@ const JointMask kAll = JointMask::first(JS::kCount);
 TEST(FlannGallery, TheAllocationCounterSeesTheAllocationsOfAMatchReturningANewResult) {
   AllocationCase<float> c(alloc_setting<float>(true, 32), kAll, kAll);
   (void)c.gallery.match(c.probes[0]);
-  t_allocations = 0;
-  t_counting = true;
-  const IdentityScores fresh = c.gallery.match(c.probes[0]);
-  t_counting = false;
-  EXPECT_GE(t_allocations, 2u);  // its ids and its scores
+  IdentityScores fresh;
+  const std::size_t n = reid::test::allocations_of([&] { fresh = c.gallery.match(c.probes[0]); });
+  EXPECT_GE(n, 2u);  // its ids and its scores
   EXPECT_EQ(fresh.ids.size(), 50u);
 }
 

@@ -570,11 +570,12 @@ FrameHashes hashes(const Frame& f) {
 // The demo's figures and the README's numbers come from these frames: a refactoring of the
 // renderer must leave every byte as it was. The hashes were taken from the renderer before
 // people.hpp was split into detail/ (g++ 12, x86-64 SSE2; -O0 and -O3 agree). Floating-point
-// results may legitimately differ with FMA contraction (-march=native) or another libm, so the
-// pin holds only where it was taken.
+// results may legitimately differ with FMA contraction (-march=native), another libm or another
+// compiler (clang 14 rounds some of the shading differently), so the pin holds only where it was
+// taken: g++ is the compiler of the README test command, which always runs it.
 TEST(SynthGenerator, RenderedFramesAreBitIdenticalToThePinnedHashes) {
-#if !defined(__x86_64__) || defined(__FMA__) || !defined(__GLIBC__)
-  GTEST_SKIP() << "the pinned hashes were taken on x86-64 without FMA, with glibc's libm";
+#if !defined(__x86_64__) || defined(__FMA__) || !defined(__GLIBC__) || !defined(__GNUC__) || defined(__clang__)
+  GTEST_SKIP() << "the pinned hashes were taken with g++ on x86-64 without FMA, with glibc's libm";
 #endif
   struct Case {
     const char* what;

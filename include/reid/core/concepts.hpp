@@ -206,7 +206,7 @@ constexpr bool check_descriptor() {
 /// most one `reid:` message. Returns whether the pair works.
 template <class D, class Dist>
 constexpr bool check_distance() {
-  if constexpr (std::is_same_v<Dist, detail::DescriptorWithoutValueType>) {
+  if constexpr (std::is_same_v<Dist, detail::DescriptorWithoutValueType> || !detail::has_value_type<D>::value) {
     return false;  // the descriptor check has said it: D has no value_type
   } else if constexpr (detail::is_no_default_distance<Dist>::value) {
     static_assert(detail::dependent_false_v<D>,
@@ -217,8 +217,6 @@ constexpr bool check_distance() {
     static_assert(detail::dependent_false_v<D>,
                   "reid: a distance policy needs value_type, `float row(const T*, const T*, int) const` and "
                   "`float finish(float, int) const`; see reid::Euclidean");
-    return false;
-  } else if constexpr (!detail::has_value_type<D>::value) {
     return false;
   } else if constexpr (std::is_same_v<typename Dist::value_type, std::uint8_t> &&
                        !std::is_same_v<typename D::value_type, std::uint8_t>) {
