@@ -36,117 +36,13 @@
 #include "reid/core/joint_mask.hpp"
 #include "reid/core/signature.hpp"
 #include "reid/distances/distance.hpp"
+#include "reid/flann/detail/knn_search.hpp"
+#include "reid/flann/stats.hpp"
 #include "reid/matching/gallery.hpp"
 
 /// The FLANN adapter (component reid::flann). Inside namespace reid, FLANN's own namespace is
 /// spelled ::flann.
 namespace reid::flann {
-
-/// How the FlannGallery answered: so you can see how often it fell back to brute force.
-/// A plain value (a snapshot returned by FlannGallery::stats()); no shared state.
-struct FlannGalleryStats {
-  std::size_t indexed_signatures = 0;   ///< gallery signatures whose mask covers the index mask (in the index)
-  std::size_t fallback_signatures = 0;  ///< the others: compared by brute force with every indexed probe
-  std::uint64_t index_builds = 0;       ///< index (re)builds so far
-  std::uint64_t probes_indexed = 0;     ///< probes answered through the index (plus the fallback signatures)
-  std::uint64_t probes_fallback = 0;    ///< probes not covering the index mask: brute force on the whole gallery
-  std::uint64_t fallback_pairs = 0;     ///< signature_distance evaluations made by the fallbacks
-};
-
-namespace detail {
-
-template <class Dist>
-struct flann_distance {
-  static_assert(std::is_same_v<Dist, Euclidean> || std::is_same_v<Dist, Hamming>,
-                "reid: FlannGallery supports reid::Euclidean (float rows) and reid::Hamming (std::uint8_t rows); use "
-                "reid::Gallery (brute force) for other distances");
-};
-template <>
-struct flann_distance<Euclidean> {
-  using type = ::flann::L2<float>;  // squared L2, the sum that Euclidean::finish expects
-};
-template <>
-struct flann_distance<Hamming> {
-  using type = ::flann::HammingPopcnt<unsigned char>;  // bit count, the sum that Hamming::finish expects
-};
-
-/// One candidate FLANN reported: its distance and its row in the index.
-template <class D>
-struct KnnHit {
-  D dist;
-  std::size_t index;
-};
-
-/// The k nearest candidates FLANN reports, kept as a max-heap in caller-owned storage, so that
-/// a search allocates nothing of ours. Implements FLANN's abstract ::flann::ResultSet (FLANN
-/// calls these three virtual functions per examined candidate). The hits come out unordered:
-/// FlannGallery takes a minimum per identity and needs no order. Like FLANN's own result
-/// sets, a candidate no nearer than the current k-th is dropped.
-/// Thread safety: one object per search; not shared.
-template <class D>
-class KnnHits final : public ::flann::ResultSet<D> {
- public:
-  /// Keeps at most `k` hits (k >= 1) in `storage`, which holds at least k elements.
-  KnnHits(KnnHit<D>* storage, std::size_t k) noexcept : hits_(storage), k_(k) {}
-
-  bool full() const override { return n_ == k_; }
-  D worstDist() const override { return n_ == k_ ? hits_[0].dist : std::numeric_limits<D>::max(); }
-  void addPoint(D dist, std::size_t index) override {
-    if (n_ < k_) {
-      hits_[n_++] = KnnHit<D>{dist, index};
-      std::push_heap(hits_, hits_ + n_, farther_last);
-    } else if (dist < hits_[0].dist) {
-      std::pop_heap(hits_, hits_ + n_, farther_last);
-      hits_[n_ - 1] = KnnHit<D>{dist, index};
-      std::push_heap(hits_, hits_ + n_, farther_last);
-    }
-  }
-
-  [[nodiscard]] std::size_t size() const noexcept { return n_; }
-  [[nodiscard]] const KnnHit<D>& operator[](std::size_t i) const noexcept { return hits_[i]; }
-
- private:
-  static bool farther_last(const KnnHit<D>& a, const KnnHit<D>& b) noexcept { return a.dist < b.dist; }
-
-  KnnHit<D>* hits_;
-  std::size_t k_;
-  std::size_t n_ = 0;
-};
-
-/// Per-thread scratch of FlannGallery::match: the probe's packed vector and the hit buffer.
-/// Grown when a gallery needs more, never shrunk, so a thread's steady state allocates
-/// nothing; it lives until the thread exits (vector length x sizeof(T) + knn x 16 bytes).
-template <class T, class D>
-struct MatchScratch {
-  std::vector<T> query;
-  std::vector<KnnHit<D>> hits;
-};
-
-/// This thread's scratch for galleries of element type T and FLANN distance type D.
-template <class T, class D>
-[[nodiscard]] MatchScratch<T, D>& match_scratch() {
-  thread_local MatchScratch<T, D> scratch;
-  return scratch;
-}
-
-/// Counter shards of FlannGallery::stats(). Each thread increments the shard it was given
-/// when it first matched (threads take shards in turn), each shard on its own cache line, so
-/// concurrent matches do not contend on one counter (with more than kCounterShards threads,
-/// some share a shard: still exact, since the increments are atomic).
-inline constexpr std::size_t kCounterShards = 16;
-
-struct alignas(64) CounterShard {
-  std::atomic<std::uint64_t> probes_indexed{0}, probes_fallback{0}, fallback_pairs{0};
-};
-
-/// The shard of the calling thread (assigned on its first call: one atomic increment per thread).
-[[nodiscard]] inline std::size_t counter_shard() noexcept {
-  static std::atomic<std::size_t> next{0};
-  thread_local const std::size_t mine = next.fetch_add(1, std::memory_order_relaxed) % kCounterShards;
-  return mine;
-}
-
-}  // namespace detail
 
 /// A gallery with the interface of reid::Gallery (enrol / remove at run time, per-identity
 /// nearest-neighbour scores) whose search uses FLANN's C++ API.
