@@ -2,9 +2,9 @@
 // Copyright (c) 2026 the reid developers
 
 // Steady-state heap allocations of the 2D descriptors, counted through a replaced global
-// operator new (every C++ allocation: std::vector, std::string, cv::Ptr, ...) and, where the
-// C library allows it, through the malloc family too (cv::Mat buffers come from cv::fastMalloc,
-// i.e. posix_memalign / malloc, and never pass through operator new).
+// operator new (tests/support/allocation_counter.hpp) (every C++ allocation: std::vector, std::string, cv::Ptr, ...)
+// and, where the C library allows it, through the malloc family too (cv::Mat buffers come from cv::fastMalloc, i.e.
+// posix_memalign / malloc, and never pass through operator new).
 //
 // The counters are per thread: OpenCV's worker threads, if any, are not counted, and neither are
 // the other tests of this binary running before or after. The replacements forward to the C
@@ -24,43 +24,14 @@
 #include "reid/descriptors/sift.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
+#include "support/allocation_counter.hpp"  // replaces operator new in this program
 #include "support/splitmix.hpp"
 
 namespace {
-// Trivially initialised thread-locals: safe to touch from inside malloc, before any
-// constructor has run.
-thread_local long t_news = 0;
+// Trivially initialised thread-local: safe to touch from inside malloc, before any constructor
+// has run. (operator new is counted by tests/support/allocation_counter.hpp.)
 thread_local long t_mallocs = 0;
 }  // namespace
-
-// ---- the replaced allocation functions ------------------------------------------------------
-
-void* operator new(std::size_t n) {
-  ++t_news;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++t_news;
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++t_news;
-  const auto al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 // The malloc family, forwarded to glibc's own entry points. Not under the sanitizers (they
 // own malloc) and only with glibc (which exports __libc_*).
@@ -114,9 +85,9 @@ struct Counts {
 /// Allocations made by f() on this thread.
 template <class F>
 Counts count(F&& f) {
-  const long n0 = t_news, m0 = t_mallocs;
-  f();
-  return {t_news - n0, t_mallocs - m0};
+  const long m0 = t_mallocs;
+  const auto news = static_cast<long>(reid::test::allocations_of(f));
+  return {news, t_mallocs - m0};
 }
 
 /// A smooth random BGR texture (every keypoint has gradients to describe).
