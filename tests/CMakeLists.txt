@@ -23,7 +23,7 @@ endfunction()
 
 # Pure core (Eigen only).
 reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_synth.cpp test_io.cpp test_demo.cpp test_tracker.cpp
-          test_skeleton_descriptor.cpp test_learned_metric.cpp test_pcm_body.cpp test_pcm_registration.cpp LIBS reid::reid)
+          test_skeleton_descriptor.cpp test_learned_metric.cpp test_pcm_body.cpp test_pcm_registration.cpp test_frame_cloud.cpp LIBS reid::reid)
 # OpenCV and FLANN adapters, checked against the references (only with their components).
 if(TARGET reid::opencv)
   reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_freak_orb.cpp test_plot.cpp test_alloc_descriptors.cpp test_datasets.cpp

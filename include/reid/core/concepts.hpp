@@ -39,6 +39,8 @@
 #include "reid/core/skeleton.hpp"
 
 namespace reid {
+class FrameCloud;  // reid/descriptors3d/frame_cloud.hpp: what 3D descriptors take
+
 namespace detail {
 
 template <class T>
@@ -87,6 +89,15 @@ struct has_batch_compute : std::false_type {};
 template <class D>
 struct has_batch_compute<D, std::void_t<decltype(std::declval<const D&>().compute(
                                 std::declval<const ImageView&>(), std::declval<const std::vector<Keypoint>&>(),
+                                std::declval<typename D::value_type*>(), std::declval<std::uint8_t*>()))>>
+    : std::true_type {};
+
+/// A 3D descriptor: `void compute(FrameCloud&, const std::vector<Keypoint>&, value_type*, std::uint8_t*) const`.
+template <class D, class = void>
+struct has_cloud_compute : std::false_type {};
+template <class D>
+struct has_cloud_compute<D, std::void_t<decltype(std::declval<const D&>().compute(
+                                std::declval<FrameCloud&>(), std::declval<const std::vector<Keypoint>&>(),
                                 std::declval<typename D::value_type*>(), std::declval<std::uint8_t*>()))>>
     : std::true_type {};
 
@@ -157,7 +168,7 @@ constexpr bool valid_dims() {
 template <class D>
 constexpr bool has_call() {
   if constexpr (has_value_type<D>::value) {
-    return has_keypoint_call<D>::value || has_batch_compute<D>::value;
+    return has_keypoint_call<D>::value || has_batch_compute<D>::value || has_cloud_compute<D>::value;
   } else {
     return false;
   }
@@ -212,7 +223,8 @@ constexpr bool check_descriptor() {
         detail::dependent_false_v<D>,
         "reid: a descriptor policy needs `bool operator()(const ImageView&, const Keypoint&, value_type* row) "
         "const` or `void compute(const ImageView&, const std::vector<Keypoint>&, value_type*, std::uint8_t*) "
-        "const`");
+        "const` (or, for a 3D descriptor, `void compute(FrameCloud&, const std::vector<Keypoint>&, value_type*, "
+        "std::uint8_t*) const`)");
     return false;
   } else {
     return true;

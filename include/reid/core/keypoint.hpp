@@ -2,9 +2,11 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "reid/core/assert.hpp"
@@ -24,7 +26,8 @@ enum class KeypointIssue : std::uint8_t {
   kBadRadius,     ///< Eq. 1 gave a non-finite or non-positive radius
 };
 
-/// A keypoint at a skeleton joint: where a descriptor is evaluated.
+/// A keypoint at a skeleton joint: where a descriptor is evaluated (2D descriptors at (x, y) with
+/// `radius`, 3D descriptors at `point` with their own metric radius).
 /// `radius` is r of SPS Eq. 1 (pixels): the half-width of the neighbourhood the descriptor
 /// should describe. Each descriptor policy maps it to its own scale parameter.
 /// A plain value type: safe to copy and share between threads.
@@ -35,6 +38,10 @@ struct Keypoint {
   float angle = 0.f;                           ///< orientation in degrees, counter-clockwise (0 = upright person)
   bool tracked = false;                        ///< the tracker's state for this joint (I of SPS Eq. 2)
   KeypointIssue issue = KeypointIssue::kNone;  ///< kNone when the keypoint is usable
+  /// The joint in 3D, in the depth camera frame (metres; the frame of the person's cloud), where
+  /// 3D descriptors are evaluated. NaN when the source has no 3D position (joints placed from a
+  /// crop's image, skeletons with pixel positions only).
+  Eigen::Vector3f point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
 
   [[nodiscard]] bool usable() const noexcept { return issue == KeypointIssue::kNone; }
 };

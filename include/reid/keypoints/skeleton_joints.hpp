@@ -59,6 +59,7 @@ struct SkeletonJoints {
           continue;
         }
         depths[n_depths++] = z;
+        k.point = p;
         k.x = uv->x();
         k.y = uv->y();
         const auto r = image_radius(cam.focal(), setting.radius_m, z);

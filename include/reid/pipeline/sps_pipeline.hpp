@@ -16,6 +16,7 @@
 #include "reid/core/signature.hpp"
 #include "reid/core/skeleton.hpp"
 #include "reid/core/skeleton_check.hpp"
+#include "reid/descriptors3d/frame_cloud.hpp"
 #include "reid/distances/distance.hpp"
 #include "reid/joints/joint_policy.hpp"
 #include "reid/keypoints/skeleton_joints.hpp"
@@ -40,6 +41,9 @@ constexpr bool check_sps() {
   }
 }
 
+/// The Extraction member of a 2D pipeline where a 3D one keeps its FrameCloud: nothing.
+struct NoFrameCloud {};
+
 /// What SpsPipeline derives from when a policy check failed: nothing, so the `reid:` message
 /// is the only error.
 struct InvalidSpsPipeline {};
@@ -54,6 +58,8 @@ class SpsPipelineImpl {
   using gallery_type = Gallery<value_type, joint_set, Distance>;
   using skeleton_type = Skeleton<joint_set>;
   using frame_type = Frame<joint_set>;
+  /// Whether the descriptor is a 3D one (describes the frame's point cloud, not its image).
+  static constexpr bool kDescribesCloud = has_cloud_compute<Descriptor>::value;
 
   struct Setting {
     int min_joints = 1;                 ///< fewer rows than this: no signature (kTooFewJoints)
@@ -88,6 +94,9 @@ class SpsPipelineImpl {
     std::vector<Keypoint> todo;
     std::vector<value_type> rows;
     std::vector<std::uint8_t> described;
+    /// A 3D descriptor's per-frame cloud, kd-tree and normals (built only when the frame has joints
+    /// to describe); its setting says how the cloud is taken and normals estimated.
+    std::conditional_t<kDescribesCloud, FrameCloud, NoFrameCloud> cloud;
   };
 
   /// Elements per descriptor row.
@@ -123,7 +132,9 @@ class SpsPipelineImpl {
   }
 
   /// The same into a reused `ex`. Returns ex.status: kNoSkeleton when the keypoint source needs a
-  /// skeleton and the frame has none, kEmptyImage without colour, and the checks of Setting.
+  /// skeleton and the frame has none, kEmptyImage without colour (2D descriptors), kNoDepth without
+  /// depth and the person-cloud outcomes of FrameCloud::prepare (3D descriptors), and the checks of
+  /// Setting.
   Status extract(const frame_type& frame, Extraction& ex) const {
     const int n = dims();
     if (n <= 0) return ex.status = Status::kLengthMismatch;
@@ -132,8 +143,12 @@ class SpsPipelineImpl {
     ex.status = Status::kOk;
     const ImageView& image = frame.colour;
     const PinholeCamera& cam = frame.camera;
-    if (image.empty()) return ex.status = Status::kEmptyImage;
-    if (setting.check_image_size && cam.width > 0 && cam.height > 0 &&
+    if constexpr (kDescribesCloud) {
+      if (!frame.has_depth()) return ex.status = Status::kNoDepth;
+    } else {
+      if (image.empty()) return ex.status = Status::kEmptyImage;
+    }
+    if (setting.check_image_size && cam.width > 0 && cam.height > 0 && !image.empty() &&
         (image.width != cam.width || image.height != cam.height))
       return ex.status = Status::kImageSizeMismatch;
     if (frame.skeleton && setting.check_skeleton_scale &&
@@ -160,7 +175,14 @@ class SpsPipelineImpl {
     }
     ex.rows.resize(ex.todo.size() * static_cast<std::size_t>(n));
     ex.described.assign(ex.todo.size(), 0);
-    if constexpr (detail::has_batch_compute<Descriptor>::value) {
+    if constexpr (kDescribesCloud) {
+      if (!ex.todo.empty()) {
+        ex.cloud.bind(frame);
+        const Status cs = ex.cloud.prepare();
+        if (cs != Status::kOk) return ex.status = cs;
+        descriptor.compute(ex.cloud, ex.todo, ex.rows.data(), ex.described.data());
+      }
+    } else if constexpr (detail::has_batch_compute<Descriptor>::value) {
       if (!ex.todo.empty()) descriptor.compute(image, ex.todo, ex.rows.data(), ex.described.data());
     } else {
       for (std::size_t i = 0; i < ex.todo.size(); ++i)

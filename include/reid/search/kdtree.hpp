@@ -54,6 +54,10 @@ class KdTree {
   /// At most 2^32 - 1 points.
   explicit KdTree(const std::vector<Eigen::Vector3f>& points, Setting setting = {}) { build(points, setting); }
 
+  /// Rebuilds the tree over `points`, reusing its storage: once it has held as many points, a
+  /// rebuild allocates nothing (a per-frame structure, as the 3D descriptors' FrameCloud keeps).
+  void rebuild(const std::vector<Eigen::Vector3f>& points, Setting setting = {}) { build(points, setting); }
+
   /// Number of points in the tree (the finite input points).
   [[nodiscard]] std::size_t size() const noexcept { return index_.size(); }
   [[nodiscard]] bool empty() const noexcept { return index_.empty(); }
@@ -105,14 +109,15 @@ class KdTree {
 
   void build(const std::vector<Eigen::Vector3f>& points, Setting setting) {
     const std::size_t leaf = static_cast<std::size_t>(std::max(1, setting.leaf_size));
-    std::vector<std::uint32_t> order;
-    order.reserve(points.size());
+    nodes_.clear();
+    index_.clear();
+    points_.clear();
+    index_.reserve(points.size());
     for (std::size_t i = 0; i < points.size() && i < kNone; ++i)
-      if (points[i].allFinite()) order.push_back(static_cast<std::uint32_t>(i));
-    if (order.empty()) return;
-    nodes_.reserve(2 * (order.size() / leaf + 1));
-    build_node(points, order, 0, static_cast<std::uint32_t>(order.size()), leaf);
-    index_ = std::move(order);
+      if (points[i].allFinite()) index_.push_back(static_cast<std::uint32_t>(i));
+    if (index_.empty()) return;
+    nodes_.reserve(2 * (index_.size() / leaf + 1));
+    build_node(points, index_, 0, static_cast<std::uint32_t>(index_.size()), leaf);
     points_.resize(index_.size());
     for (std::size_t i = 0; i < index_.size(); ++i) points_[i] = points[index_[i]];
   }
