@@ -38,6 +38,7 @@
 #include "reid/registration/icp.hpp"
 #include "reid/reid_pcl.hpp"
 #include "reid/search/kdtree.hpp"
+#include "support/five_people.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -636,68 +637,8 @@ reid::Cloud finite_cloud(const reid::pcl::PcdCloud& c) {
   return out;
 }
 
-/// The people of five_people.pcd: points 0.15..2.3 m above the README's ground plane and nearer than
-/// 8 m, voxel grid 3 cm, Euclidean clusters (8 cm links, our kd-tree), kept when 1.2..2.3 m tall,
-/// at most 1.2 m wide and deep, and of at least 150 voxels. Each person is returned at full resolution
-/// (the finite points whose 3 cm voxel is in the cluster).
-std::vector<reid::Cloud> five_people_segmented() {
-  const auto pcd = reid::pcl::read_pcd(five_people());
-  const Eigen::Vector3f n(-0.0103586f, 0.997011f, 0.0765573f);  // camera y is down: height = -(n.p + d)
-  const float d = -1.26614f;
-  reid::Cloud band;
-  for (const auto& p : pcd.points) {
-    if (!p.allFinite()) continue;
-    const float h = -(n.dot(p) + d);
-    if (h > 0.15f && h < 2.3f && p.z() < 8.f) band.points.push_back(p);
-  }
-  reid::Cloud vox;
-  EXPECT_EQ(reid::pcm::voxel_grid(band, 0.03f, vox), reid::Status::kOk);
-  const reid::search::KdTree tree(vox.points);
-  std::vector<int> cluster(vox.size(), -1);
-  std::vector<reid::search::Neighbour> nb;
-  int clusters = 0;
-  for (std::size_t seed = 0; seed < vox.size(); ++seed) {
-    if (cluster[seed] >= 0) continue;
-    std::vector<std::size_t> queue{seed};
-    cluster[seed] = clusters;
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      tree.radius(vox.points[queue[q]], 0.08f, nb);
-      for (const auto& x : nb)
-        if (cluster[x.index] < 0) {
-          cluster[x.index] = clusters;
-          queue.push_back(x.index);
-        }
-    }
-    ++clusters;
-  }
-  std::vector<int> keep(static_cast<std::size_t>(clusters), -1);
-  int people = 0;
-  for (int c = 0; c < clusters; ++c) {
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
-    float hlo = 1e9f, hhi = -1e9f;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < vox.size(); ++i)
-      if (cluster[i] == c) {
-        lo = lo.cwiseMin(vox.points[i]);
-        hi = hi.cwiseMax(vox.points[i]);
-        const float h = -(n.dot(vox.points[i]) + d);
-        hlo = std::min(hlo, h);
-        hhi = std::max(hhi, h);
-        ++count;
-      }
-    const float tall = hhi - hlo;
-    if (count >= 150 && tall > 1.2f && tall < 2.3f && hi.x() - lo.x() < 1.2f && hi.z() - lo.z() < 1.2f)
-      keep[static_cast<std::size_t>(c)] = people++;
-  }
-  std::vector<reid::Cloud> out(static_cast<std::size_t>(people));
-  for (const auto& p : band.points) {
-    const auto v = tree.nearest(p, 0.03f);
-    if (!v) continue;
-    const int k = keep[static_cast<std::size_t>(cluster[v->index])];
-    if (k >= 0) out[static_cast<std::size_t>(k)].points.push_back(p);
-  }
-  return out;
-}
+/// The people of five_people.pcd (tests/support/five_people.hpp).
+std::vector<reid::Cloud> five_people_segmented() { return reid::test::five_people_segmented(five_people()); }
 
 Eigen::Vector3f centroid(const std::vector<Eigen::Vector3f>& pts) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();

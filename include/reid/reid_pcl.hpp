@@ -7,5 +7,6 @@
 // as well for the rest of reid, or better the narrow headers you use. The 3D reference descriptors
 // will join it here.
 
+#include "reid/pcl/convert.hpp"
 #include "reid/pcl/pcd.hpp"
 #include "reid/pcl/pcd_header.hpp"
