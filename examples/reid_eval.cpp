@@ -10,8 +10,8 @@
 //
 // Each frame a protocol uses is read once and handed to every method; trials then draw galleries
 // and probes from what was described. The set of methods is fixed at compile time; the command
-// line picks among prebuilt pipelines in one place (make_sps_method), so the per-frame work has
-// no virtual call.
+// line picks among prebuilt pipelines in one place (make_sps_method), and the per-frame work inside
+// a pipeline has no virtual call (eval/sps_methods.hpp).
 
 #include <unistd.h>
 
@@ -161,9 +161,11 @@ struct Table {
 std::vector<std::string> default_methods(const reid::datasets::Contents& c) {
   std::vector<std::string> out;
   if (c.colour && c.skeleton)
-    for (const char* m : {"sps-sift", "sps-sift-nhf", "sps-orb", "sps-orb-nhf"}) out.emplace_back(m);
+    for (const char* d : {"sift", "surf", "brief", "orb", "freak"})  // SPS Table I's 2D descriptors
+      for (const char* j : {"", "-nhf"}) out.push_back(std::string("sps-") + d + j);
   if (c.colour && !c.skeleton)  // person crops: joints placed from the image, AJ (the paper's choice there)
-    for (const char* m : {"sps-sift-aj", "sps-orb-aj", "sps-colour-aj", "sps-fused-aj", "sps-fused-orb-aj"})
+    for (const char* m : {"sps-sift-aj", "sps-surf-aj", "sps-brief-aj", "sps-orb-aj", "sps-freak-aj", "sps-colour-aj",
+                          "sps-fused-aj", "sps-fused-orb-aj"})
       out.emplace_back(m);
   if (c.skeleton)
     for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back(name);
@@ -238,7 +240,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
   for (const auto& t : trials)
     for (const auto& k : reid::datasets::frames_used(t)) used.insert(k);
 
-  std::vector<reid_eval::AnySpsMethod> sps;
+  std::vector<reid_eval::SpsRunner> sps;
   const bool crops = !contents.skeleton;  // no skeleton: joints placed from the image
   for (const auto& n : names) {
     if (is_skeleton_method(n)) continue;
@@ -250,7 +252,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
     }
   }
   if (o.radius_m > 0.f)
-    for (auto& m : sps) std::visit([&](auto& mm) { mm.set_radius(o.radius_m); }, m);
+    for (auto& m : sps) m.set_radius(o.radius_m);
   using DJS = typename D::joint_set;
   std::vector<std::string> skeleton_methods;
   for (const auto& n : names)
@@ -264,7 +266,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
       const auto fd = ds.frame(key.first, key.second);
       if (!sps.empty()) {
         const auto f = sps_view(fd, tmp);
-        for (auto& m : sps) std::visit([&](auto& mm) { mm.extract(f, key); }, m);
+        for (auto& m : sps) m.extract(f, key);
       }
       if (!skeleton_methods.empty()) skeletons[key] = {fd.skeleton, fd.ground_plane};
       bar.step();
@@ -286,8 +288,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
       t.identities = gallery_ids.size();
     }
     for (auto& m : sps) {
-      auto r = std::visit(
-          [&](const auto& mm) { return reid_eval::evaluate_sps(mm, ds.sequences(), variants[v], trials[v], o); }, m);
+      auto r = m.evaluate(ds.sequences(), variants[v], trials[v], o);
       r.dataset = t.title;
       reid_eval::note_shots(r, variants[v], trials[v], ds.sequences());
       t.rows.push_back(std::move(r));

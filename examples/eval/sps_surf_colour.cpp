@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the reid developers
+//
+// reid_eval's SPS methods of SURF and the joint colour histograms: their pipelines, compiled here.
+
+#include "sps_methods_impl.hpp"
+
+namespace reid_eval {
+template std::optional<SpsRunner> make_sps_runner<reid::Surf>(const std::string&, bool);
+template std::optional<SpsRunner> make_sps_runner<reid::JointColour>(const std::string&, bool);
+}  // namespace reid_eval
