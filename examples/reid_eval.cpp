@@ -41,6 +41,7 @@ using reid_eval::Options;
 
 std::vector<reid_eval::MethodInfo> all_methods() {
   auto out = reid_eval::sps_method_list();
+  for (auto& m : reid_eval::cloud_method_list()) out.push_back(m);
   for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back({name, what, false, true});
   return out;
 }
@@ -167,6 +168,8 @@ std::vector<std::string> default_methods(const reid::datasets::Contents& c) {
     for (const char* m : {"sps-sift-aj", "sps-surf-aj", "sps-brief-aj", "sps-orb-aj", "sps-freak-aj", "sps-colour-aj",
                           "sps-fused-aj", "sps-fused-orb-aj"})
       out.emplace_back(m);
+  if (c.colour && c.skeleton && c.depth && c.mask)
+    for (const auto& m : reid_eval::cloud_method_list()) out.push_back(m.name);
   if (c.skeleton)
     for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back(name);
   return out;
@@ -209,6 +212,9 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
       reid_eval::bad_args("method " + m + " needs colour images; " + spec + " has none");
     if (it->needs_skeleton && !contents.skeleton)
       reid_eval::bad_args("method " + m + " needs skeletons; " + spec + " has none");
+    if (it->needs_depth && !(contents.depth && contents.mask))
+      reid_eval::bad_args("method " + m + " needs depth images and person masks (the person's point cloud); " + spec +
+                          " has " + (contents.depth ? "no masks" : "no depth"));
   }
   if (names.empty()) {
     names = default_methods(contents);

@@ -13,6 +13,7 @@
 
 #include "reid/core/joint_sets/kinect_v1.hpp"
 #include "reid/descriptors/sift.hpp"
+#include "reid/descriptors3d/colour_histogram.hpp"
 #include "reid/descriptors3d/frame_cloud.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "reid/synth/people.hpp"
@@ -199,6 +200,114 @@ TEST(SpsPipeline3D, JointsWithOnlyAPixelPositionAreNotDescribedIn3D) {
   EXPECT_TRUE(ex.keypoints.points[KinectV1::kSpine].usable());
   EXPECT_FALSE(ex.keypoints.points[KinectV1::kSpine].point.allFinite());
   EXPECT_EQ(ex.status, Status::kNoUsableJoints) << "... but have no 3D point to describe the cloud at";
+}
+
+// ---- the colour-histogram baselines (SPS Sec. III-A) ------------------------------------------
+
+TEST(Bhattacharyya, IsZeroForEqualHistogramsOneForDisjointOnesAndSymmetric) {
+  const float a[4] = {0.5f, 0.5f, 0.f, 0.f}, b[4] = {0.f, 0.f, 0.5f, 0.5f}, c[4] = {0.25f, 0.25f, 0.25f, 0.25f};
+  const reid::Bhattacharyya d;
+  EXPECT_NEAR(d.row(a, a, 4), 0.f, 1e-3f);
+  EXPECT_NEAR(d.row(a, b, 4), 1.f, 1e-6f);
+  EXPECT_FLOAT_EQ(d.row(a, c, 4), d.row(c, a, 4));
+  EXPECT_NEAR(d.row(a, c, 4), std::sqrt(1.f - 2.f * std::sqrt(0.125f)), 1e-6f);
+  const float neg[4] = {-1.f, 2.f, 0.f, 0.f};
+  EXPECT_TRUE(std::isfinite(d.row(neg, a, 4))) << "unnormalised rows are clamped, never NaN";
+}
+
+TEST(WholePerson, GivesOneRowAtSlotZeroFromTheFirstTrackedJointOrElseAnyUsableOne) {
+  reid::Keypoints kps;
+  kps.points.resize(KinectV1::kCount);
+  EXPECT_EQ(reid::WholePerson{}.plan<KinectV1>(kps).rows.count(), 0);
+  kps.points[5].issue = reid::KeypointIssue::kNone;
+  auto p = reid::WholePerson{}.plan<KinectV1>(kps);
+  EXPECT_EQ(p.rows.count(), 1);
+  EXPECT_EQ(p.source[0], 5);
+  kps.points[7].issue = reid::KeypointIssue::kNone;
+  kps.points[7].tracked = true;
+  p = reid::WholePerson{}.plan<KinectV1>(kps);
+  EXPECT_EQ(p.source[0], 7) << "a tracked joint is preferred";
+}
+
+/// A cloud of two coloured halves: red points at x <= 0 (21 of the 41 columns), blue ones at x > 0.
+Cloud two_colour_cloud() {
+  Cloud c = tilted_plane();
+  for (const auto& p : c.points) c.colours.emplace_back(p.x() <= 0.f ? 250 : 0, 0, p.x() <= 0.f ? 0 : 250);
+  return c;
+}
+
+TEST(ColourHistograms, GlobalIsTheNormalisedHistogramOfEveryPointAndPartsSplitAtTheNearestJoint) {
+  FrameCloud fc;
+  fc.adopt(two_colour_cloud());
+  ASSERT_EQ(fc.prepare(), Status::kOk);
+  std::vector<reid::Keypoint> kps(2);
+  kps[0].point = V3(-0.1f, 0.f, 2.05f);
+  kps[1].point = V3(0.1f, 0.f, 1.95f);
+  reid::GlobalRgbHistogram<4> global;
+  std::vector<float> rows(2 * 64);
+  std::uint8_t ok[2] = {0, 0};
+  global.compute(fc, kps, rows.data(), ok);
+  ASSERT_TRUE(ok[0] && ok[1]);
+  const int red = reid::detail::rgb_bin<4>(reid::PointColour(250, 0, 0));
+  const int blue = reid::detail::rgb_bin<4>(reid::PointColour(0, 0, 250));
+  EXPECT_NEAR(rows[static_cast<std::size_t>(red)], 21.f / 41.f, 1e-6f);
+  EXPECT_NEAR(rows[static_cast<std::size_t>(blue)], 20.f / 41.f, 1e-6f);
+  EXPECT_EQ(rows[64 + static_cast<std::size_t>(red)], rows[static_cast<std::size_t>(red)]) << "same row everywhere";
+
+  reid::PartRgbHistograms<4> parts;
+  parts.compute(fc, kps, rows.data(), ok);
+  ASSERT_TRUE(ok[0] && ok[1]);
+  // Points at x = 0 are as far from both joints: the first keypoint takes them (they are red).
+  EXPECT_FLOAT_EQ(rows[static_cast<std::size_t>(red)], 1.f) << "the left joint's part is the red half";
+  EXPECT_FLOAT_EQ(rows[64 + static_cast<std::size_t>(blue)], 1.f) << "the right joint's part is the blue half";
+}
+
+TEST(ColourHistograms, NoColoursTooFewPointsOrNoJointPointDescribeNothing) {
+  FrameCloud fc;
+  fc.adopt(tilted_plane());  // no colours
+  ASSERT_EQ(fc.prepare(), Status::kOk);
+  std::vector<reid::Keypoint> kps(1);
+  kps[0].point = V3(0.f, 0.f, 2.f);
+  std::vector<float> rows(64, -1.f);
+  std::uint8_t ok = 1;
+  reid::GlobalRgbHistogram<4>{}.compute(fc, kps, rows.data(), &ok);
+  EXPECT_EQ(ok, 0);
+  ok = 1;
+  reid::PartRgbHistograms<4>{}.compute(fc, kps, rows.data(), &ok);
+  EXPECT_EQ(ok, 0);
+  fc.adopt(two_colour_cloud());
+  ASSERT_EQ(fc.prepare(), Status::kOk);
+  kps[0].point = V3::Constant(std::numeric_limits<float>::quiet_NaN());
+  ok = 1;
+  reid::PartRgbHistograms<4>{}.compute(fc, kps, rows.data(), &ok);
+  EXPECT_EQ(ok, 0) << "a joint without a 3D point has no part";
+  reid::PartRgbHistograms<4> strict;
+  strict.setting.min_points = 5000;
+  kps[0].point = V3(0.f, 0.f, 2.f);
+  ok = 1;
+  strict.compute(fc, kps, rows.data(), &ok);
+  EXPECT_EQ(ok, 0) << "a part with fewer points than min_points";
+}
+
+TEST(ColourHistograms, OnTheDemoTheSamePersonIsNearerThanAnotherUnderBhattacharyya) {
+  using Global = reid::SpsPipeline<reid::SkeletonJoints<KinectV1>, reid::GlobalRgbHistogram<8>, reid::Bhattacharyya,
+                                   reid::WholePerson>;
+  using Local = reid::SpsPipeline<reid::SkeletonJoints<KinectV1>, reid::PartRgbHistograms<4>, reid::Bhattacharyya,
+                                  reid::AllJoints>;
+  const auto a0 = demo().frame(0, reid::synth::SequenceKind::kGallery, 1);
+  const auto a1 = demo().frame(0, reid::synth::SequenceKind::kGallery, 3);
+  const auto b0 = demo().frame(1, reid::synth::SequenceKind::kGallery, 1);
+  auto check = [&](const auto& p) {
+    const auto sa0 = p.extract(view_of(a0)), sa1 = p.extract(view_of(a1)), sb0 = p.extract(view_of(b0));
+    ASSERT_EQ(sa0.status, Status::kOk);
+    ASSERT_EQ(sa1.status, Status::kOk);
+    ASSERT_EQ(sb0.status, Status::kOk);
+    EXPECT_LT(reid::signature_distance(p.distance, sa0.signature, sa1.signature),
+              reid::signature_distance(p.distance, sa0.signature, sb0.signature));
+  };
+  check(Global{});
+  check(Local{});
+  EXPECT_EQ(Global{}.extract(view_of(a0)).signature.joints(), 1);
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ struct Options {
 /// A method name with its one-line description and what it needs of the data.
 struct MethodInfo {
   std::string name, what;
-  bool needs_colour = false, needs_skeleton = false;
+  bool needs_colour = false, needs_skeleton = false, needs_depth = false;  ///< depth: depth images and person masks
 };
 
 /// A dataset kind with its one-line description.

@@ -159,6 +159,7 @@ inline std::optional<SpsRunner> make_sps_method(const std::string& full_name, bo
     if (!out) out = make_sps_runner<D>(full_name, crops);
   };
   for_each_descriptor(try_desc, Descriptors{});
+  if (!out && !crops) out = make_cloud_method(full_name);
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -80,6 +81,24 @@ struct Hamming {
     x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
     return (x * 0x0101010101010101ull) >> 56;
 #endif
+  }
+  [[nodiscard]] float finish(float sum, int joints) const noexcept { return sum / static_cast<float>(joints); }
+};
+
+/// Bhattacharyya distance of histograms (SPS Sec. III-A's colour baselines, after Bhattacharyya
+/// 1943): each row is an L1-normalised histogram; `row` is sqrt(1 - BC) with the coefficient
+/// BC = sum_i sqrt(a_i b_i) (0 for equal histograms, 1 for disjoint ones: OpenCV's
+/// HISTCMP_BHATTACHARYYA on normalised histograms), `finish` the mean over the compared joints
+/// (rows), so per-part histograms count equally. Rows that are not normalised are compared as
+/// they are (BC is clamped to [0, 1]).
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
+struct Bhattacharyya {
+  using value_type = float;
+  static constexpr std::string_view kName = "bhattacharyya";
+  [[nodiscard]] float row(const float* a, const float* b, int n) const noexcept {
+    float bc = 0.f;
+    for (int i = 0; i < n; ++i) bc += std::sqrt(std::max(0.f, a[i]) * std::max(0.f, b[i]));
+    return std::sqrt(std::max(0.f, 1.f - std::min(1.f, bc)));
   }
   [[nodiscard]] float finish(float sum, int joints) const noexcept { return sum / static_cast<float>(joints); }
 };

@@ -76,4 +76,26 @@ struct NoHandsFeet {
   }
 };
 
+/// One row for the whole person, for global descriptors (a colour histogram of every point of the
+/// person, SPS Sec. III-A's baseline) that describe the same thing at whichever keypoint they get:
+/// row 0 of the signature, described at the first usable keypoint (in joint order, tracked joints
+/// first). Two such signatures always share their row.
+/// Thread safety: stateless; every member is const and safe to call from several threads at once.
+struct WholePerson {
+  static constexpr std::string_view kName = "whole";
+  template <class JS>
+  [[nodiscard]] JointPlan plan(const Keypoints& kps) const {
+    JointPlan p;
+    for (const bool tracked_only : {true, false})
+      for (int j = 0; j < JS::kCount; ++j) {
+        const Keypoint& k = kps.points[static_cast<std::size_t>(j)];
+        if (k.usable() && (k.tracked || !tracked_only)) {
+          p.assign(0, j);
+          return p;
+        }
+      }
+    return p;
+  }
+};
+
 }  // namespace reid
