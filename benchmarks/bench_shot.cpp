@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
 
-// SHOT and SHOTRGB at 15 joints of a real person (pcl-five-people, the person nearest 10,000 points,
-// subsampled by a regular stride if larger), R = 0.10 m, normals given (FrameCloud's estimate, the
+// SHOT and SHOTRGB at 15 joints of a real person (pcl-five-people: the smallest person of at least
+// 10,000 points, subsampled regularly to 10,000 points), R = 0.10 m, normals given (FrameCloud's estimate, the
 // same for both sides), single-threaded. Each iteration is one frame's work:
 // shot_extract/pcl/15, shotrgb_extract/pcl/15: pcl::SHOTEstimation / SHOTColorEstimation::compute at
 //   the 15 points (clouds converted before the loop; compute builds its kd-tree over the surface and
@@ -11,7 +11,8 @@
 //   (a copy of the cloud) and prepare() (our kd-tree).
 // shot_extract/reid_normals/15, shotrgb_extract/reid_normals/15: the same without given normals:
 //   FrameCloud estimates them for the 15 neighbourhoods only (what the pipeline does on a frame).
-// Counters: points (cloud size), neighbours (mean points within R per joint).
+// Counters: points (cloud size), neighbours (mean points within R per joint), people (sizes of the
+// five, for the record: person_k).
 
 #include <benchmark/benchmark.h>
 #include <pcl/features/shot.h>
@@ -25,6 +26,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "reid/descriptors3d/frame_cloud.hpp"
@@ -39,8 +41,9 @@ constexpr float kRadius = 0.10f;
 constexpr int kJoints = 15;
 
 struct Input {
-  reid::Cloud cloud;                   // positions, colours, normals
+  reid::Cloud cloud;                    // positions, colours, normals
   std::vector<Eigen::Vector3f> joints;  // 15 points inside the body
+  std::vector<std::size_t> sizes;       // the five people's sizes, smallest first
   bool ok = false;
 };
 
@@ -51,12 +54,15 @@ const Input& input() {
     if (!std::filesystem::exists(path)) return r;
     auto people = reid::test::five_people_segmented(path);
     if (people.empty()) return r;
-    auto it = std::min_element(people.begin(), people.end(), [](const reid::Cloud& a, const reid::Cloud& b) {
-      return std::abs(static_cast<double>(a.size()) - 1e4) < std::abs(static_cast<double>(b.size()) - 1e4);
-    });
+    // The smallest person of at least 10,000 points (else the largest), subsampled below to ~10,000.
+    std::sort(people.begin(), people.end(),
+              [](const reid::Cloud& a, const reid::Cloud& b) { return a.size() < b.size(); });
+    auto it = std::find_if(people.begin(), people.end(), [](const reid::Cloud& p) { return p.size() >= 10000; });
+    if (it == people.end()) it = people.end() - 1;
     reid::Cloud c;
-    const std::size_t stride = std::max<std::size_t>(1, it->size() / 10000 + (it->size() % 10000 ? 1 : 0));
-    for (std::size_t i = 0; i < it->size(); i += stride) {
+    const std::size_t n = std::min<std::size_t>(it->size(), 10000);
+    for (std::size_t k = 0; k < n; ++k) {  // a regular subsample of exactly n points
+      const std::size_t i = k * it->size() / n;
       c.points.push_back(it->points[i]);
       c.colours.push_back(it->colours[i]);
     }
@@ -83,6 +89,7 @@ const Input& input() {
         if (std::abs(c.points[order[i]].x() - mean.x()) < std::abs(c.points[best].x() - mean.x())) best = order[i];
       r.joints.push_back(c.points[best] + Eigen::Vector3f(0.f, 0.f, 0.03f));
     }
+    for (std::size_t k = 0; k < people.size(); ++k) r.sizes.push_back(people[k].size());
     r.ok = true;
     return r;
   }();
@@ -105,6 +112,8 @@ void counters(benchmark::State& state) {
   for (const auto& j : input().joints) n += static_cast<double>(tree.radius(j, kRadius, nb));
   state.counters["points"] = static_cast<double>(input().cloud.size());
   state.counters["neighbours"] = n / static_cast<double>(input().joints.size());
+  for (std::size_t k = 0; k < input().sizes.size(); ++k)
+    state.counters["person_" + std::to_string(k)] = static_cast<double>(input().sizes[k]);
 }
 
 template <class Estimator, class PointT, class Out>

@@ -226,8 +226,8 @@ void expect_equal_to_pcl(bool colour) {
   // Measured: 1.2e-7 (SHOT) and 9e-8 (SHOTRGB), a float ulp of the largest bins.
   EXPECT_LT(worst, 1e-6f) << "largest |ours - PCL| over all rows";
   ::testing::Test::RecordProperty("max_abs_difference", std::to_string(worst));
-  std::cout << "[ measured ] " << D::dims << " values: " << described << " rows described by both, max |ours - PCL| = "
-            << worst << "\n";
+  std::cout << "[ measured ] " << D::dims << " values: " << described
+            << " rows described by both, max |ours - PCL| = " << worst << "\n";
 }
 
 TEST(ShotVsPcl, EqualsPclShotOnFivePeopleAtFifteenBodyPoints) { expect_equal_to_pcl<Shot>(false); }

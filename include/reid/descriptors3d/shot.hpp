@@ -51,9 +51,9 @@ namespace reid {
 
 /// Settings of Shot and ShotRgb. A plain value type.
 struct ShotSetting {
-  float radius = 0.10f;     ///< R, metres: the support of the descriptor (SPS: 10 cm)
-  float lrf_radius = 0.f;   ///< metres: the local reference frame's support; <= 0: R (PCL's default)
-  int min_neighbours = 5;   ///< fewer points within R: the keypoint is not described (PCL's 5; lower means 5)
+  float radius = 0.10f;    ///< R, metres: the support of the descriptor (SPS: 10 cm)
+  float lrf_radius = 0.f;  ///< metres: the local reference frame's support; <= 0: R (PCL's default)
+  int min_neighbours = 5;  ///< fewer points within R: the keypoint is not described (PCL's 5; lower means 5)
 };
 
 namespace detail {
@@ -192,8 +192,8 @@ bool shot_at(FrameCloud& frame, const Eigen::Vector3f& c, const ShotSetting& s, 
     const int step_shape = static_cast<int>(std::floor(bin_shape + 0.5));
     bin_shape -= step_shape;
     double weight = 1 - std::abs(bin_shape);
-    row[vol * (kShapeBins + 1) + (bin_shape > 0 ? (step_shape + 1) % kShapeBins
-                                                : (step_shape - 1 + kShapeBins) % kShapeBins)] +=
+    row[vol * (kShapeBins + 1) +
+        (bin_shape > 0 ? (step_shape + 1) % kShapeBins : (step_shape - 1 + kShapeBins) % kShapeBins)] +=
         static_cast<float>(std::abs(bin_shape));
     int step_colour = 0;
     double weight_colour = 0.0;

@@ -61,9 +61,8 @@ inline std::size_t nearest_point(const std::vector<Eigen::Vector3f>& pts, const 
 }
 
 template <class Estimator, class PointT, class Descriptor, int kDims>
-std::vector<float> run_shot(Estimator& est, const typename ::pcl::PointCloud<PointT>::Ptr& surface,
-                            const Cloud& cloud, const std::vector<Eigen::Vector3f>& at, float radius,
-                            float lrf_radius) {
+std::vector<float> run_shot(Estimator& est, const typename ::pcl::PointCloud<PointT>::Ptr& surface, const Cloud& cloud,
+                            const std::vector<Eigen::Vector3f>& at, float radius, float lrf_radius) {
   std::vector<float> rows(at.size() * static_cast<std::size_t>(kDims), std::numeric_limits<float>::quiet_NaN());
   if (!cloud.has_normals() || cloud.normals.size() != cloud.size() || cloud.empty()) return rows;
   auto input = ::pcl::make_shared<::pcl::PointCloud<PointT>>();
@@ -115,8 +114,8 @@ std::vector<float> run_shot(Estimator& est, const typename ::pcl::PointCloud<Poi
 [[nodiscard]] inline std::vector<float> shot_reference(const Cloud& cloud, const std::vector<Eigen::Vector3f>& at,
                                                        float radius, float lrf_radius = 0.f) {
   ::pcl::SHOTEstimation<::pcl::PointXYZ, ::pcl::Normal, ::pcl::SHOT352> est;
-  return detail::run_shot<decltype(est), ::pcl::PointXYZ, ::pcl::SHOT352, 352>(est, to_pcl_xyz(cloud.points), cloud, at, radius,
-                                                                lrf_radius);
+  return detail::run_shot<decltype(est), ::pcl::PointXYZ, ::pcl::SHOT352, 352>(est, to_pcl_xyz(cloud.points), cloud, at,
+                                                                               radius, lrf_radius);
 }
 
 /// pcl::SHOTColorEstimation at each point of `at` on `cloud` (positions, colours and normals; without
@@ -124,8 +123,8 @@ std::vector<float> run_shot(Estimator& est, const typename ::pcl::PointCloud<Poi
 [[nodiscard]] inline std::vector<float> shot_rgb_reference(const Cloud& cloud, const std::vector<Eigen::Vector3f>& at,
                                                            float radius, float lrf_radius = 0.f) {
   ::pcl::SHOTColorEstimation<::pcl::PointXYZRGB, ::pcl::Normal, ::pcl::SHOT1344> est;
-  return detail::run_shot<decltype(est), ::pcl::PointXYZRGB, ::pcl::SHOT1344, 1344>(est, to_pcl_xyzrgb(cloud), cloud, at, radius,
-                                                                   lrf_radius);
+  return detail::run_shot<decltype(est), ::pcl::PointXYZRGB, ::pcl::SHOT1344, 1344>(est, to_pcl_xyzrgb(cloud), cloud,
+                                                                                    at, radius, lrf_radius);
 }
 
 }  // namespace reid::pcl
