@@ -190,6 +190,26 @@ TEST(ShotLrf, FewerThanFiveNeighboursOtherThanTheCentreGiveNoFrame) {
   EXPECT_TRUE(lrf_of(more, V3::Zero(), 0.1, rf));
 }
 
+TEST(ShotLrf, OnATiedVoteTheFiveNeighboursAroundTheMedianDecideTheSignAsInPcl) {
+  // Three neighbours at +x, three at -x: the majority rule ties (3 - 3) for the x axis. Sorted by
+  // distance they alternate -, +, -, +, -, + (all distances distinct, so both sides sort alike): the
+  // five around the median (ranks 1..5) hold three at +x, so x points to +x; mirrored, to -x.
+  std::vector<V3> pts{V3(0.05f, 0.001f, 0.f),       V3(0.04f, -0.002f, 0.001f),   V3(0.03f, 0.003f, -0.001f),
+                      V3(-0.045f, 0.002f, 0.0005f), V3(-0.035f, -0.001f, -0.0005f), V3(-0.025f, -0.003f, 0.001f)};
+  Eigen::Matrix3f rf;
+  ASSERT_TRUE(lrf_of(pts, V3::Zero(), 0.1, rf));
+  EXPECT_GT(rf(0, 0), 0.99f);
+  Cloud c;
+  c.points = pts;
+  const auto pcl_rf = reid::pcl::shot_lrf_reference(c, {V3::Zero()}, 0.1f);
+  EXPECT_TRUE(rf.isApprox(pcl_rf[0], 1e-5f)) << "ours\n" << rf << "\nPCL\n" << pcl_rf[0];
+  for (auto& p : pts) p.x() = -p.x();
+  ASSERT_TRUE(lrf_of(pts, V3::Zero(), 0.1, rf));
+  EXPECT_LT(rf(0, 0), -0.99f);
+  c.points = pts;
+  EXPECT_TRUE(rf.isApprox(reid::pcl::shot_lrf_reference(c, {V3::Zero()}, 0.1f)[0], 1e-5f));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Equality with PCL on the five real people.
 
@@ -232,6 +252,33 @@ void expect_equal_to_pcl(bool colour) {
 
 TEST(ShotVsPcl, EqualsPclShotOnFivePeopleAtFifteenBodyPoints) { expect_equal_to_pcl<Shot>(false); }
 TEST(ShotVsPcl, EqualsPclShotColorOnFivePeopleAtFifteenBodyPoints) { expect_equal_to_pcl<ShotRgb>(true); }
+
+TEST(ShotVsPcl, TheLocalReferenceFrameEqualsPclsOnFivePeopleAtFifteenBodyPoints) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  const auto& people = people_with_normals();
+  ASSERT_EQ(people.size(), 5u);
+  float worst = 0.f;
+  int frames = 0;
+  for (const auto& c : people) {
+    const auto pts = body_points(c, 15);
+    const auto ref = reid::pcl::shot_lrf_reference(c, pts, 0.10f);
+    const reid::search::KdTree tree(c.points);
+    std::vector<reid::search::Neighbour> nb;
+    std::vector<Eigen::Vector3d> scratch;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      tree.radius(pts[i], 0.10f, nb);
+      Eigen::Matrix3f rf;
+      const bool ok = reid::detail::shot_lrf(c.points, pts[i], nb, 0.10, rf, scratch);
+      ASSERT_EQ(ok, ref[i].allFinite());
+      if (!ok) continue;
+      ++frames;
+      worst = std::max(worst, (rf - ref[i]).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_GE(frames, 70);
+  EXPECT_LT(worst, 1e-6f) << "no sign flip (a flip differs by up to 2)";
+  std::cout << "[ measured ] LRF: " << frames << " frames, max |ours - PCL| = " << worst << "\n";
+}
 
 TEST(ShotVsPcl, AnLrfRadiusOfItsOwnEqualsPclsLrfRadius) {
   REID_REQUIRE_DATA(five_people_pcd());

@@ -2,7 +2,7 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
-// PCL's SHOT and SHOTRGB at given points: pcl::SHOTEstimation (SHOT352) and
+// PCL's SHOT, SHOTRGB and SHOT local reference frame at given points: pcl::SHOTEstimation (SHOT352) and
 // pcl::SHOTColorEstimation (SHOT1344) with the person cloud as search surface, its normals as given,
 // radius R and PCL's own local reference frame (pcl::SHOTLocalReferenceFrameEstimation, radius
 // lrf_radius or R). The reference our reid::Shot / reid::ShotRgb are tested and benchmarked against
@@ -18,6 +18,7 @@
 // setting guarded by a counted lock, see reid/pcl/pcd.hpp).
 
 #include <pcl/features/shot.h>
+#include <pcl/features/shot_lrf.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -125,6 +126,42 @@ std::vector<float> run_shot(Estimator& est, const typename ::pcl::PointCloud<Poi
   ::pcl::SHOTColorEstimation<::pcl::PointXYZRGB, ::pcl::Normal, ::pcl::SHOT1344> est;
   return detail::run_shot<decltype(est), ::pcl::PointXYZRGB, ::pcl::SHOT1344, 1344>(est, to_pcl_xyzrgb(cloud), cloud,
                                                                                     at, radius, lrf_radius);
+}
+
+/// pcl::SHOTLocalReferenceFrameEstimation at each point of `at` on `cloud` (positions only), radius
+/// `radius`: the axes x, y, z as the rows of each matrix (NaN where PCL finds no frame, and for points
+/// that are not finite).
+[[nodiscard]] inline std::vector<Eigen::Matrix3f> shot_lrf_reference(const Cloud& cloud,
+                                                                     const std::vector<Eigen::Vector3f>& at,
+                                                                     float radius) {
+  std::vector<Eigen::Matrix3f> out(at.size(), Eigen::Matrix3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  auto input = ::pcl::make_shared<::pcl::PointCloud<::pcl::PointXYZ>>();
+  std::vector<std::size_t> slot;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    if (at[i].allFinite()) {
+      input->push_back(::pcl::PointXYZ(at[i].x(), at[i].y(), at[i].z()));
+      slot.push_back(i);
+    }
+  if (input->empty() || cloud.empty()) return out;
+  auto surface = to_pcl_xyz(cloud.points);
+  detail::mark_density(*surface);
+  ::pcl::SHOTLocalReferenceFrameEstimation<::pcl::PointXYZ, ::pcl::ReferenceFrame> est;
+  ::pcl::PointCloud<::pcl::ReferenceFrame> frames;
+  {
+    const reid::pcl::detail::QuietPcl quiet;
+    est.setInputCloud(input);
+    est.setSearchSurface(surface);
+    est.setRadiusSearch(static_cast<double>(radius));
+    est.compute(frames);
+  }
+  for (std::size_t k = 0; k < slot.size() && k < frames.size(); ++k)
+    for (int d = 0; d < 3; ++d) {
+      const auto u = static_cast<std::size_t>(d);
+      out[slot[k]](0, d) = frames[k].x_axis[u];
+      out[slot[k]](1, d) = frames[k].y_axis[u];
+      out[slot[k]](2, d) = frames[k].z_axis[u];
+    }
+  return out;
 }
 
 }  // namespace reid::pcl
