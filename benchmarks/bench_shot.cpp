@@ -9,12 +9,15 @@
 //   its LRF estimator's).
 // shot_extract/reid/15, shotrgb_extract/reid/15: reid::Shot / ShotRgb::compute after FrameCloud::adopt
 //   (a copy of the cloud) and prepare() (our kd-tree).
-// shot_extract/reid_normals/15, shotrgb_extract/reid_normals/15: the same without given normals:
+// shot_normals_extract/reid/15, shotrgb_normals_extract/reid/15: the same without given normals:
 //   FrameCloud estimates them for the 15 neighbourhoods only (what the pipeline does on a frame).
+// shot_normals_extract/pcl/15, shotrgb_normals_extract/pcl/15: pcl::NormalEstimation (radius 3 cm, as
+//   FrameCloud's default) over the whole cloud, then the estimator: PCL's way to the same result.
 // Counters: points (cloud size), neighbours (mean points within R per joint), people (sizes of the
 // five, for the record: person_k).
 
 #include <benchmark/benchmark.h>
+#include <pcl/features/normal_3d.h>
 #include <pcl/features/shot.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -117,7 +120,7 @@ void counters(benchmark::State& state) {
 }
 
 template <class Estimator, class PointT, class Out>
-void bench_pcl(benchmark::State& state, typename pcl::PointCloud<PointT>::Ptr surface) {
+void bench_pcl(benchmark::State& state, typename pcl::PointCloud<PointT>::Ptr surface, bool estimate_normals = false) {
   if (!input().ok) {
     state.SkipWithError("pcl-five-people/five_people.pcd is absent (REID_DATA_DIR)");
     return;
@@ -147,7 +150,17 @@ void bench_pcl(benchmark::State& state, typename pcl::PointCloud<PointT>::Ptr su
   est.setRadiusSearch(static_cast<double>(kRadius));
   pcl::PointCloud<Out> out;
   const reid::pcl::detail::QuietPcl quiet;
+  pcl::NormalEstimation<PointT, pcl::Normal> ne;
+  ne.setInputCloud(surface);
+  ne.setSearchMethod(pcl::make_shared<pcl::search::KdTree<PointT>>(false));
+  ne.setRadiusSearch(0.03);
+  ne.setViewPoint(0.f, 0.f, 0.f);
+  auto estimated = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
   for (auto _ : state) {
+    if (estimate_normals) {
+      ne.compute(*estimated);
+      est.setInputNormals(estimated);
+    }
     est.compute(out);
     benchmark::DoNotOptimize(out.points.data());
   }
@@ -184,6 +197,14 @@ void shotrgb_pcl(benchmark::State& s) {
   bench_pcl<pcl::SHOTColorEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344>, pcl::PointXYZRGB, pcl::SHOT1344>(
       s, reid::pcl::to_pcl_xyzrgb(input().cloud));
 }
+void shot_pcl_normals(benchmark::State& s) {
+  bench_pcl<pcl::SHOTEstimation<pcl::PointXYZ, pcl::Normal, pcl::SHOT352>, pcl::PointXYZ, pcl::SHOT352>(
+      s, reid::pcl::to_pcl_xyz(input().cloud.points), true);
+}
+void shotrgb_pcl_normals(benchmark::State& s) {
+  bench_pcl<pcl::SHOTColorEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344>, pcl::PointXYZRGB, pcl::SHOT1344>(
+      s, reid::pcl::to_pcl_xyzrgb(input().cloud), true);
+}
 void shot_reid(benchmark::State& s) { bench_reid<reid::Shot>(s, true); }
 void shotrgb_reid(benchmark::State& s) { bench_reid<reid::ShotRgb>(s, true); }
 void shot_reid_normals(benchmark::State& s) { bench_reid<reid::Shot>(s, false); }
@@ -193,7 +214,9 @@ void shotrgb_reid_normals(benchmark::State& s) { bench_reid<reid::ShotRgb>(s, fa
 
 BENCHMARK(shot_pcl)->Name("shot_extract/pcl/15")->Unit(benchmark::kMillisecond);
 BENCHMARK(shot_reid)->Name("shot_extract/reid/15")->Unit(benchmark::kMillisecond);
-BENCHMARK(shot_reid_normals)->Name("shot_extract/reid_normals/15")->Unit(benchmark::kMillisecond);
+BENCHMARK(shot_pcl_normals)->Name("shot_normals_extract/pcl/15")->Unit(benchmark::kMillisecond);
+BENCHMARK(shot_reid_normals)->Name("shot_normals_extract/reid/15")->Unit(benchmark::kMillisecond);
 BENCHMARK(shotrgb_pcl)->Name("shotrgb_extract/pcl/15")->Unit(benchmark::kMillisecond);
 BENCHMARK(shotrgb_reid)->Name("shotrgb_extract/reid/15")->Unit(benchmark::kMillisecond);
-BENCHMARK(shotrgb_reid_normals)->Name("shotrgb_extract/reid_normals/15")->Unit(benchmark::kMillisecond);
+BENCHMARK(shotrgb_pcl_normals)->Name("shotrgb_normals_extract/pcl/15")->Unit(benchmark::kMillisecond);
+BENCHMARK(shotrgb_reid_normals)->Name("shotrgb_normals_extract/reid/15")->Unit(benchmark::kMillisecond);

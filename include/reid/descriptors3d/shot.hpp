@@ -20,7 +20,7 @@
 // Row layout and arithmetic follow PCL's (double interpolation weights, float histogram), so rows
 // equal PCL's to float rounding (tests/test_shot.cpp measures it).
 //
-// Outcomes at a keypoint (row left unwritten, `described` 0): the keypoint is not finite; fewer than
+// Outcomes at a keypoint (`described` 0, row contents unspecified): the keypoint is not finite; fewer than
 // max(5, min_neighbours) points within R (PCL: NaN row under 5); fewer than 5 points other than the
 // keypoint itself within the LRF radius, or a degenerate frame (PCL: NaN frame, NaN row); every
 // neighbour's normal NaN (NaN points, too few points for a normal, given NaN or zero normals: PCL
