@@ -169,7 +169,7 @@ std::vector<std::string> default_methods(const reid::datasets::Contents& c) {
                           "sps-fused-aj", "sps-fused-orb-aj"})
       out.emplace_back(m);
   if (c.colour && c.skeleton && c.depth && c.mask)
-    for (const auto& m : reid_eval::cloud_method_list()) out.push_back(m.name);
+    for (const auto& m : reid_eval::default_cloud_methods()) out.push_back(m);
   if (c.skeleton)
     for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back(name);
   return out;

@@ -32,7 +32,8 @@ if(TARGET reid::opencv)
 endif()
 # PCL adapter, the RGB-D dataset kinds (frames needs OpenCV's codecs) and PCL as the oracle of the PCM
 # registration (pcl::VoxelGrid, MovingLeastSquares, IterativeClosestPoint: modules the component does not
-# need, found here only). One TU, so PCL's headers are compiled once.
+# need, found here only), and of the 3D descriptors (pcl_features). test_pcl.cpp holds the readers and PCM
+# oracles; each 3D-descriptor family has its own TU beside it.
 if(TARGET reid::pcl AND TARGET reid::opencv)
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)  # as for the component (top-level CMakeLists.txt)
   find_package(PCL 1.13 QUIET COMPONENTS common io kdtree search filters registration surface features)

@@ -44,6 +44,15 @@
 namespace fs = std::filesystem;
 using reid::Error;
 
+#if defined(__SANITIZE_ADDRESS__)
+// This binary runs PCL's estimators as oracles. PCL 1.13's SHOTEstimation creates its reference-frame
+// estimator inside libpcl_features (plain malloc under Debian's build), and the copy of its destructor
+// instantiated here frees it with operator delete: ASan's alloc-dealloc-mismatch check fires inside PCL,
+// not in reid. Only that check is turned off, only for this PCL-oracle binary (the ASan gate's
+// ASAN_OPTIONS are read after these defaults and do not touch it).
+extern "C" const char* __asan_default_options() { return "alloc_dealloc_mismatch=0"; }
+#endif
+
 namespace {
 
 fs::path five_people() { return reid::test::data_dir() / "pcl-five-people" / "five_people.pcd"; }

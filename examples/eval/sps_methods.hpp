@@ -149,6 +149,15 @@ inline std::vector<MethodInfo> sps_method_list() {
   return out;
 }
 
+/// The methods on the person's point cloud (depth and mask): SPS Table I's 3D descriptors at the
+/// joints' 3D points (TJ, and NHF as the paper runs them) and its colour-histogram baselines,
+/// matched with the Bhattacharyya distance (their pipelines in sps_cloud.cpp).
+std::vector<MethodInfo> cloud_method_list();
+/// The names of cloud_method_list() that run on RGB-D data when no --method is given.
+std::vector<std::string> default_cloud_methods();
+/// The method called `name` of cloud_method_list(), or nothing (sps_cloud.cpp).
+std::optional<SpsRunner> make_cloud_method(const std::string& name);
+
 /// The method called `name` (one of sps_method_list()), with the skeleton's joints as keypoints,
 /// or, when `crops` is set, joints placed from the image (CropJoints, AJ policies only, windows past
 /// the border described from a reflected border). Empty when there is no such method.

@@ -10,3 +10,4 @@
 #include "reid/pcl/convert.hpp"
 #include "reid/pcl/pcd.hpp"
 #include "reid/pcl/pcd_header.hpp"
+#include "reid/pcl/shot_reference.hpp"

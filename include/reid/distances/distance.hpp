@@ -3,8 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
