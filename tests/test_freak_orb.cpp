@@ -149,6 +149,29 @@ TEST(OrbBlur, SmoothedWindowEqualsOpenCvGaussianBlurOnASubMatrix) {
   }
 }
 
+TEST(OrbBlur, HardwareFmaCopyGivesThePortableCopysPixels) {
+  // The run-time dispatch may pick the FMA copy of the blur; both must give the same bytes (each
+  // multiply-add is one rounding of the exact value), or rows would depend on the CPU.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_fma()) GTEST_SKIP() << "CPU without AVX2/FMA";
+  Rng rng{5};
+  for (int t = 0; t < 40; ++t) {
+    reid::detail::LevelWindow win;
+    win.w = win.h = 51;
+    win.px.resize(51 * 51);
+    for (auto& v : win.px) v = static_cast<std::uint8_t>(t % 3 == 0 ? rng.next() & 255 : 90 + rng.next() % 60);
+    const int reach = 10 + static_cast<int>(rng.next() % 13);  // 10..22
+    std::vector<float> tmp(51 * 45);
+    std::vector<std::uint8_t> a(45 * 45, 7), b(45 * 45, 7);
+    reid::detail::orb::smooth_window_portable(win, 25, 25, reach, tmp.data(), a.data());
+    reid::detail::orb::smooth_window_fma(win, 25, 25, reach, tmp.data(), b.data());
+    ASSERT_EQ(a, b) << "t=" << t << " reach " << reach;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(OrbCentroid, AngleOfARampFollowsItsBrightSide) {
   // A patch brighter towards +x has its centroid to the right: angle 0; towards +y (down): 90.
   std::vector<std::uint8_t> img(41 * 41);

@@ -186,6 +186,43 @@ TEST(OrbWindowResize, MatchesOpenCvInterLinearExactBitForBit) {
   }
 }
 
+TEST(OrbWindowResize, EdgeAndOneColumnWindowsMatchOpenCvBitForBit) {
+  // The horizontal pass reads adjacent pairs: a clamped tap at the last column borrows its left
+  // neighbour (weight 0), and a one-column source window has no pair at all.
+  Rng rng{7};
+  for (int t = 0; t < 40; ++t) {
+    const int w = 3 + static_cast<int>(rng.next() % 60), h = 3 + static_cast<int>(rng.next() % 60);
+    cv::Mat src(h, w, CV_8UC1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) src.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(rng.next() & 255);
+    const float s = t % 2 ? 1.2f : 1.5f;
+    const int dw = std::max(1, static_cast<int>(std::lrintf(static_cast<float>(w) / s)));
+    const int dh = std::max(1, static_cast<int>(std::lrintf(static_cast<float>(h) / s)));
+    cv::Mat ref;
+    cv::resize(src, ref, cv::Size(dw, dh), 0, 0, cv::INTER_LINEAR_EXACT);
+    // last column / last row / first column, one or a few pixels wide
+    const int x0 = t % 3 == 0 ? dw - 1 : (t % 3 == 1 ? 0 : dw - 1 - static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw)));
+    const int x1 = t % 3 == 1 ? 0 : dw - 1;
+    const int y0 = t % 4 < 2 ? dh - 1 : 0, y1 = dh - 1;
+    int sx0, sx1, sy0, sy1;
+    reid::opencv::detail::source_span(x0, x1, w, dw, sx0, sx1);
+    reid::opencv::detail::source_span(y0, y1, h, dh, sy0, sy1);
+    reid::opencv::detail::LevelWindow in, out;
+    in.x0 = sx0;
+    in.y0 = sy0;
+    in.w = sx1 - sx0 + 1;
+    in.h = sy1 - sy0 + 1;
+    for (int y = sy0; y <= sy1; ++y)
+      for (int x = sx0; x <= sx1; ++x) in.px.push_back(src.at<std::uint8_t>(y, x));
+    reid::opencv::detail::resize_window(in, w, h, dw, dh, x0, y0, x1 - x0 + 1, y1 - y0 + 1, out);
+    ASSERT_EQ(out.w, x1 - x0 + 1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        ASSERT_EQ(out.px[static_cast<std::size_t>((y - y0) * out.w + (x - x0))], ref.at<std::uint8_t>(y, x))
+            << w << "x" << h << " -> " << dw << "x" << dh << " at " << x << "," << y << " source " << in.w << " wide";
+  }
+}
+
 TEST(Orb, RowsEqualOpenCvWholeImageOrbOnAProceduralImage) {
   const cv::Mat img = procedural_image(640, 480, 2026);
   const auto kps = spread_keypoints(img.cols, img.rows, 20, 7);

@@ -33,6 +33,7 @@
 #include "reid/core/image_view.hpp"
 #include "reid/core/keypoint.hpp"
 #include "reid/descriptors/detail/freak_pattern.hpp"
+#include "reid/descriptors/detail/guarded_compute.hpp"
 #include "reid/descriptors/window_border.hpp"
 
 namespace reid {
@@ -101,18 +102,11 @@ class Freak {
   /// Pointer form of compute (count keypoints at kps).
   void compute(const ImageView& image, const Keypoint* kps, std::size_t count, std::uint8_t* rows,
                std::uint8_t* ok) const noexcept {
-    if (count == 0 || kps == nullptr || rows == nullptr || ok == nullptr) return;
-    std::fill_n(rows, count * static_cast<std::size_t>(dims), std::uint8_t{0});
-    std::fill_n(ok, count, std::uint8_t{0});
-    if (image.empty()) return;
-    try {
+    detail::guarded_compute(image, kps, count, rows, ok, static_cast<std::size_t>(dims), true, [&] {
       detail::freak::LocalIntegral& ii = integral();
       for (std::size_t i = 0; i < count; ++i)
         ok[i] = describe(image, kps[i], ii, rows + i * static_cast<std::size_t>(dims)) ? 1 : 0;
-    } catch (...) {  // allocation failure: report "not described", never throw
-      std::fill_n(rows, count * static_cast<std::size_t>(dims), std::uint8_t{0});
-      std::fill_n(ok, count, std::uint8_t{0});
-    }
+    });
   }
 
   /// Orientation estimate of Eq. 9 (radians, image coordinates: x right, y down, positive

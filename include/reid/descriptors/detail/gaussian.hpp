@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "reid/descriptors/detail/dispatch.hpp"
+
 namespace reid::detail {
 
 /// Default truncation of the sampled Gaussian, in standard deviations.
@@ -53,11 +55,9 @@ inline int gaussian_kernel(double sigma, std::vector<float>& k, std::vector<doub
   return m;
 }
 
-/// Separable Gaussian of `in` (w_in x h_in, row-major: the output region grown by m on every
-/// side) into `out` ((w_in - 2m) x (h_in - 2m)). `k` holds 2m + 1 taps, `tmp` at least
-/// h_in x (w_in - 2m) floats for the horizontal pass.
-inline void blur_separable(const float* in, int w_in, int h_in, const float* k, int m, float* tmp,
-                           float* out) noexcept {
+/// The body of blur_separable (below), compiled into each of its copies.
+REID_DISPATCH_INLINE void blur_separable_body(const float* in, int w_in, int h_in, const float* k, int m, float* tmp,
+                                             float* out) noexcept {
   const int w = w_in - 2 * m, h = h_in - 2 * m;
   const float* kc = k + m;  // centre tap
   for (int y = 0; y < h_in; ++y) {
@@ -82,6 +82,26 @@ inline void blur_separable(const float* in, int w_in, int h_in, const float* k, 
       for (int x = 0; x < w; ++x) dst[x] += kt * (a[x] + b[x]);
     }
   }
+}
+
+#if REID_DISPATCH
+/// blur_separable compiled for AVX2 (no FMA: the same operations in the same order, eight lanes).
+__attribute__((target("avx2"))) inline void blur_separable_avx2(const float* in, int w_in, int h_in, const float* k,
+                                                                int m, float* tmp, float* out) noexcept {
+  blur_separable_body(in, w_in, h_in, k, m, tmp, out);
+}
+#endif
+
+/// Separable Gaussian of `in` (w_in x h_in, row-major: the output region grown by m on every
+/// side) into `out` ((w_in - 2m) x (h_in - 2m)). `k` holds 2m + 1 taps, `tmp` at least
+/// h_in x (w_in - 2m) floats for the horizontal pass. The AVX2 copy runs when the CPU has it
+/// (the same values; detail/dispatch.hpp).
+inline void blur_separable(const float* in, int w_in, int h_in, const float* k, int m, float* tmp,
+                           float* out) noexcept {
+#if REID_DISPATCH
+  if (cpu_has_avx2()) return blur_separable_avx2(in, w_in, h_in, k, m, tmp, out);
+#endif
+  blur_separable_body(in, w_in, h_in, k, m, tmp, out);
 }
 
 }  // namespace reid::detail

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "reid/core/image_view.hpp"
+#include "reid/descriptors/detail/dispatch.hpp"
 #include "reid/descriptors/detail/gaussian.hpp"
 
 namespace reid::detail {
@@ -73,6 +74,74 @@ inline void load_grey_row(const ImageView& im, int y, int x0, int w, T* out, Bor
     out[x - x0] = static_cast<T>(im.gray(border_index(x, im.width, border), yr));
 }
 
+/// Grey values (reid::gray_from_rgb, exactly) of n pixels of format F whose first byte is at p.
+/// The colour layouts are deinterleaved by the vectoriser only with SSSE3 or better, so on
+/// x86-64 an AVX2 copy of the loop is chosen at run time when the CPU has it (the result is
+/// the same integer grey either way); elsewhere the portable loop runs.
+template <int Ch, int R, int G, int B>
+inline void grey_span_portable(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
+  for (int k = 0; k < n; ++k, p += Ch) out[k] = gray_from_rgb(p[R], p[G], p[B]);
+}
+#if REID_DISPATCH
+template <int Ch, int R, int G, int B>
+__attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
+  for (int k = 0; k < n; ++k) {
+    const unsigned r = p[Ch * k + R], g = p[Ch * k + G], b = p[Ch * k + B];
+    out[k] = static_cast<std::uint8_t>((r * 9798u + g * 19235u + b * 3735u + (1u << 14)) >> 15);
+  }
+}
+template <int Ch, int R, int G, int B>
+inline void grey_span_of(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
+  if (cpu_has_avx2())
+    grey_span_avx2<Ch, R, G, B>(p, n, out);
+  else
+    grey_span_portable<Ch, R, G, B>(p, n, out);
+}
+#else
+template <int Ch, int R, int G, int B>
+inline void grey_span_of(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
+  grey_span_portable<Ch, R, G, B>(p, n, out);
+}
+#endif
+
+/// Grey values of pixels x0 .. x0 + n - 1 of row y (all inside the image), like
+/// ImageView::gray_row (same values), faster for colour input (see grey_span_of).
+inline void grey_span(const ImageView& im, int y, int x0, int n, std::uint8_t* out) noexcept {
+  const std::uint8_t* p = im.pixel(x0, y);
+  constexpr auto kRgb = rgb_offsets(PixelFormat::kRGB8);
+  constexpr auto kBgr = rgb_offsets(PixelFormat::kBGR8);
+  switch (im.format) {
+    case PixelFormat::kGray8:
+      std::copy(p, p + n, out);
+      return;
+    case PixelFormat::kRGB8:
+      return grey_span_of<3, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
+    case PixelFormat::kBGR8:
+      return grey_span_of<3, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
+    case PixelFormat::kRGBA8:
+      return grey_span_of<4, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
+    case PixelFormat::kBGRA8:
+      return grey_span_of<4, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
+  }
+}
+
+/// load_grey_row (same values and border rule) for 8-bit output, through grey_span.
+inline void load_grey_row_u8(const ImageView& im, int y, int x0, int w, std::uint8_t* out, Border border) noexcept {
+  const int yr = border_index(y, im.height, border);
+  const int lo = std::max(x0, 0), hi = std::min(x0 + w, im.width);
+  for (int x = x0; x < std::min(lo, x0 + w); ++x) out[x - x0] = im.gray(border_index(x, im.width, border), yr);
+  if (hi > lo) grey_span(im, yr, lo, hi - lo, out + (lo - x0));
+  for (int x = std::max(hi, x0); x < x0 + w; ++x) out[x - x0] = im.gray(border_index(x, im.width, border), yr);
+}
+
+/// load_grey_row for float output through the 8-bit path (same values): `bytes` is scratch
+/// of at least w entries.
+inline void load_grey_row_float(const ImageView& im, int y, int x0, int w, float* out, Border border,
+                                std::uint8_t* bytes) noexcept {
+  load_grey_row_u8(im, y, x0, w, bytes, border);
+  for (int x = 0; x < w; ++x) out[x] = static_cast<float>(bytes[x]);
+}
+
 /// out[u] = (in[2u] + 2 in[2u+1] + in[2u+2]) / 4, u < n: the binomial [1 2 1] / 4, kept only
 /// at the samples that survive the decimation by 2.
 inline void reduce_row(const float* in, int n, float* out) noexcept {
@@ -84,6 +153,7 @@ inline void reduce_row(const float* in, int n, float* out) noexcept {
 /// caller keeping one per thread makes no allocation in its steady state.
 struct GreyPatchScratch {
   std::vector<float> line, tmp, level_a, level_b, patch, kernel;
+  std::vector<std::uint8_t> bytes;
   std::vector<double> taps;
   std::vector<PixelRect> levels;
 };
@@ -132,11 +202,13 @@ inline GreyPatch grey_patch(const ImageView& im, int octave, const PixelRect& re
     levels[static_cast<std::size_t>(k)] = {2 * up.x0 - 1, 2 * up.y0 - 1, 2 * up.x1 + 1, 2 * up.y1 + 1};
   }
   const PixelRect& r0 = levels[0];
+  std::uint8_t* bytes = sized(s.bytes, static_cast<std::size_t>(r0.width()));
   float* level = nullptr;
   if (o == 0) {
     level = sized(s.level_a, static_cast<std::size_t>(r0.area()));
     for (int y = 0; y < r0.height(); ++y)
-      load_grey_row(im, r0.y0 + y, r0.x0, r0.width(), level + static_cast<std::ptrdiff_t>(y) * r0.width(), border);
+      load_grey_row_float(im, r0.y0 + y, r0.x0, r0.width(), level + static_cast<std::ptrdiff_t>(y) * r0.width(), border,
+                          bytes);
   } else {
     // Full resolution -> level 1, fused with the grey conversion: each full-res row is
     // converted and reduced horizontally at once, then columns are reduced.
@@ -145,7 +217,7 @@ inline GreyPatch grey_patch(const ImageView& im, int octave, const PixelRect& re
     float* line = sized(s.line, static_cast<std::size_t>(r0.width()));
     float* tmp = sized(s.tmp, static_cast<std::size_t>(r0.height()) * static_cast<std::size_t>(w1));
     for (int y = 0; y < r0.height(); ++y) {
-      load_grey_row(im, r0.y0 + y, r0.x0, r0.width(), line, border);
+      load_grey_row_float(im, r0.y0 + y, r0.x0, r0.width(), line, border, bytes);
       reduce_row(line, w1, tmp + static_cast<std::ptrdiff_t>(y) * w1);
     }
     level = sized(s.level_a, static_cast<std::size_t>(w1) * static_cast<std::size_t>(h1));

@@ -13,7 +13,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace reid::detail {
 
@@ -62,75 +67,142 @@ inline void source_span(int a, int b, int src_size, int dst_size, int& lo, int& 
   hi = std::max(tb.i0, tb.i1);
 }
 
+/// The taps of every output pixel of one axis, for a source of `src` and an output of `dst`
+/// pixels. A per-thread cache keyed by (src, dst) holds them (a level's sizes repeat frame after
+/// frame), so a steady-state resize computes no tap. The reference is valid until the next call
+/// on the same thread.
+struct AxisTaps {
+  int src = -1, dst = -1;
+  std::vector<LinearTap> taps;
+};
+[[nodiscard]] inline const std::vector<LinearTap>& axis_taps(int src_size, int dst_size) {
+  constexpr std::size_t kEntries = 64;  // a few image sizes x 2 axes x the levels
+  thread_local std::vector<AxisTaps> cache;
+  thread_local std::size_t next = 0;
+  for (const AxisTaps& a : cache)
+    if (a.src == src_size && a.dst == dst_size) return a.taps;
+  if (cache.capacity() < kEntries) cache.reserve(kEntries);  // never reallocated afterwards
+  if (cache.size() < kEntries) {
+    cache.emplace_back();
+    next = cache.size() - 1;
+  }
+  AxisTaps& a = cache[next];  // when full: round robin (the reference stays valid until the next call)
+  next = (next + 1) % kEntries;
+  a.src = src_size;
+  a.dst = dst_size;
+  const double scale = 1.0 / (static_cast<double>(dst_size) / static_cast<double>(src_size));
+  a.taps.resize(static_cast<std::size_t>(std::max(dst_size, 0)));
+  for (int x = 0; x < dst_size; ++x) a.taps[static_cast<std::size_t>(x)] = linear_tap(scale, x, src_size);
+  return a.taps;
+}
+
+/// Per-thread buffers of resize_window (grown, never shrunk).
+struct ResizeScratch {
+  std::vector<std::int32_t> left;    ///< per output column: first of its two adjacent source columns
+  std::vector<std::int16_t> coeffs;  ///< per output column: its two weights, interleaved
+  std::vector<float> rows;           ///< horizontal pass of every source row read
+};
+
 /// Output window [dx0, dx0 + dw) x [dy0, dy0 + dh) of the resize from a level of size
 /// (sw, sh) to a level of size (dw_full, dh_full), read from `src`. `src` must cover the
 /// source span of the output window. The rule is INTER_LINEAR_EXACT, 8-bit:
 ///   dst = (p00 c0 d0 + p01 c1 d0 + p10 c0 d1 + p11 c1 d1 + 2^15) >> 16,
-/// which is exact integer arithmetic, so the pass order is free. The vertical pass goes first
-/// because it fits in 16 bits (p0 d0 + p1 d1 <= 255 * 256) and vectorises. The horizontal
-/// pass gathers its two taps per output pixel, then computes v0 c0 + v1 c1 + 2^15 in float,
-/// which is exact (every term and sum is an integer below 2^24), so it vectorises too. Scratch
-/// is per thread (grown, never shrunk).
+/// which is exact integer arithmetic, so the pass order is free. Horizontal pass first, over
+/// the source rows the window reads: every output column reads two adjacent source columns (a
+/// clamped tap, weight 256 on one pixel, is given a neighbour of weight 0), so with SSE2 eight
+/// of them are one 16-bit load each and two multiply-adds of 16-bit pairs (h = p0 c0 + p1 c1 <=
+/// 65280). Vertical pass: h0 d0 + h1 d1 + 2^15 in float, exact (integers below 2^24), then the
+/// shift as an exact multiplication by 2^-16 and truncation; it vectorises. Scratch is per thread.
 inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, int dh_full, int dx0, int dy0, int dw,
                           int dh, LevelWindow& dst) {
-  const double sx = 1.0 / (static_cast<double>(dw_full) / static_cast<double>(sw));
-  const double sy = 1.0 / (static_cast<double>(dh_full) / static_cast<double>(sh));
-  thread_local std::vector<LinearTap> tx, ty;
-  thread_local std::vector<std::uint16_t> vbuf;
-  thread_local std::vector<float> wx0, wx1, g0, g1;
-  thread_local std::vector<int> ix0, ix1;
-  const auto udw = static_cast<std::size_t>(dw);
-  tx.resize(udw);
-  ty.resize(static_cast<std::size_t>(dh));
-  for (auto* v : {&wx0, &wx1, &g0, &g1}) v->resize(udw);
-  ix0.resize(udw);
-  ix1.resize(udw);
-  for (int x = 0; x < dw; ++x) {
-    LinearTap t = linear_tap(sx, dx0 + x, sw);
-    t.i0 -= src.x0;
-    t.i1 -= src.x0;
-    tx[static_cast<std::size_t>(x)] = t;
-    wx0[static_cast<std::size_t>(x)] = static_cast<float>(t.c0);
-    wx1[static_cast<std::size_t>(x)] = static_cast<float>(t.c1);
-  }
-  for (int y = 0; y < dh; ++y) ty[static_cast<std::size_t>(y)] = linear_tap(sy, dy0 + y, sh);
-  const int c_lo = std::min(tx.front().i0, tx.front().i1), c_hi = std::max(tx.back().i0, tx.back().i1);
-  const int cols = c_hi - c_lo + 1;
-  const auto ucols = static_cast<std::size_t>(cols);
-  vbuf.resize(ucols);
-  for (std::size_t x = 0; x < udw; ++x) {  // taps relative to the vertical pass's first column
-    ix0[x] = tx[x].i0 - c_lo;
-    ix1[x] = tx[x].i1 - c_lo;
-  }
+  thread_local ResizeScratch s;
   dst.x0 = dx0;
   dst.y0 = dy0;
-  dst.w = dw;
-  dst.h = dh;
+  dst.w = std::max(dw, 0);
+  dst.h = std::max(dh, 0);
+  // precondition (callers' windows lie in the output level); anything else gives an empty window
+  if (dw <= 0 || dh <= 0 || dx0 < 0 || dy0 < 0 || dx0 + dw > dw_full || dy0 + dh > dh_full) {
+    dst.w = dst.h = 0;
+    return;
+  }
+  const auto udw = static_cast<std::size_t>(dw);
   if (dst.px.size() < udw * static_cast<std::size_t>(dh)) dst.px.resize(udw * static_cast<std::size_t>(dh));
-  const auto uw = static_cast<std::size_t>(src.w);
-  float* a0 = g0.data();
-  float* a1 = g1.data();
-  const float* c0 = wx0.data();
-  const float* c1 = wx1.data();
-  for (int y = 0; y < dh; ++y) {
-    const LinearTap& t = ty[static_cast<std::size_t>(y)];
-    const std::uint8_t* a =
-        src.px.data() + static_cast<std::size_t>(t.i0 - src.y0) * uw + static_cast<std::size_t>(c_lo);
-    const std::uint8_t* b =
-        src.px.data() + static_cast<std::size_t>(t.i1 - src.y0) * uw + static_cast<std::size_t>(c_lo);
-    const auto d0 = static_cast<std::uint16_t>(t.c0), d1 = static_cast<std::uint16_t>(t.c1);
-    std::uint16_t* v = vbuf.data();
-    for (std::size_t x = 0; x < ucols; ++x) v[x] = static_cast<std::uint16_t>(a[x] * d0 + b[x] * d1);
-    const int* i0 = ix0.data();
-    const int* i1 = ix1.data();
-    for (std::size_t x = 0; x < udw; ++x) {
-      a0[x] = static_cast<float>(v[i0[x]]);
-      a1[x] = static_cast<float>(v[i1[x]]);
+  // Columns: adjacent pairs relative to the window (a one-column window keeps its single tap).
+  if (s.left.size() < udw + 8) s.left.resize(udw + 8);
+  if (s.coeffs.size() < 2 * (udw + 8)) s.coeffs.resize(2 * (udw + 8));
+  bool pairs = src.w >= 2;
+  const std::vector<LinearTap>& tx = axis_taps(sw, dw_full);
+  for (std::size_t x = 0; x < udw; ++x) {
+    const LinearTap& t = tx[static_cast<std::size_t>(dx0) + x];
+    int i0 = t.i0 - src.x0, c0 = t.c0, c1 = t.c1;
+    if (t.i1 == t.i0) {  // one pixel of weight 256: pair it with a neighbour of weight 0
+      if (i0 + 1 >= src.w) {
+        --i0;
+        c1 = 256;
+        c0 = 0;
+      } else {
+        c0 = 256;
+        c1 = 0;
+      }
     }
+    if (i0 < 0) pairs = false;
+    s.left[x] = i0;
+    s.coeffs[2 * x] = static_cast<std::int16_t>(c0);
+    s.coeffs[2 * x + 1] = static_cast<std::int16_t>(c1);
+  }
+  const std::vector<LinearTap>& ty = axis_taps(sh, dh_full);  // (tx is not used after this call)
+  const int r_lo = ty[static_cast<std::size_t>(dy0)].i0, r_hi = ty[static_cast<std::size_t>(dy0 + dh - 1)].i1;
+  const int nrows = r_hi - r_lo + 1;
+  const std::size_t hstride = (udw + 7) & ~std::size_t{7};
+  if (s.rows.size() < hstride * static_cast<std::size_t>(nrows)) s.rows.resize(hstride * static_cast<std::size_t>(nrows));
+  const auto uw = static_cast<std::size_t>(src.w);
+  for (int r = 0; r < nrows; ++r) {
+    const std::uint8_t* p = src.px.data() + static_cast<std::size_t>(r_lo + r - src.y0) * uw;
+    float* h = s.rows.data() + static_cast<std::size_t>(r) * hstride;
+    std::size_t x = 0;
+    if (pairs) {
+#if defined(__SSE2__)
+      const __m128i zero = _mm_setzero_si128();
+      for (; x + 8 <= udw; x += 8) {
+        const std::int32_t* l = s.left.data() + x;
+        const auto pair = [&](int k) {
+          std::uint16_t q;
+          std::memcpy(&q, p + l[k], 2);
+          return static_cast<int>(q);
+        };
+        __m128i v = _mm_cvtsi32_si128(pair(0));
+        v = _mm_insert_epi16(v, pair(1), 1);
+        v = _mm_insert_epi16(v, pair(2), 2);
+        v = _mm_insert_epi16(v, pair(3), 3);
+        v = _mm_insert_epi16(v, pair(4), 4);
+        v = _mm_insert_epi16(v, pair(5), 5);
+        v = _mm_insert_epi16(v, pair(6), 6);
+        v = _mm_insert_epi16(v, pair(7), 7);
+        const __m128i c_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.coeffs.data() + 2 * x));
+        const __m128i c_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.coeffs.data() + 2 * x + 8));
+        const __m128i lo = _mm_madd_epi16(_mm_unpacklo_epi8(v, zero), c_lo);
+        const __m128i hi = _mm_madd_epi16(_mm_unpackhi_epi8(v, zero), c_hi);
+        _mm_storeu_ps(h + x, _mm_cvtepi32_ps(lo));
+        _mm_storeu_ps(h + x + 4, _mm_cvtepi32_ps(hi));
+      }
+#endif
+      for (; x < udw; ++x) {
+        const std::uint8_t* a = p + s.left[x];
+        h[x] = static_cast<float>(a[0] * s.coeffs[2 * x] + a[1] * s.coeffs[2 * x + 1]);
+      }
+    } else {  // a one-column source window: every tap reads it
+      for (; x < udw; ++x) h[x] = static_cast<float>(p[0] * (s.coeffs[2 * x] + s.coeffs[2 * x + 1]));
+    }
+  }
+  for (int y = 0; y < dh; ++y) {
+    const LinearTap& t = ty[static_cast<std::size_t>(dy0 + y)];
+    const float* a = s.rows.data() + static_cast<std::size_t>(t.i0 - r_lo) * hstride;
+    const float* b = s.rows.data() + static_cast<std::size_t>(t.i1 - r_lo) * hstride;
+    const auto d0 = static_cast<float>(t.c0), d1 = static_cast<float>(t.c1);
     std::uint8_t* o = dst.px.data() + static_cast<std::size_t>(y) * udw;
     for (std::size_t x = 0; x < udw; ++x) {
-      const float s = a0[x] * c0[x] + a1[x] * c1[x] + 32768.f;  // exact: integers below 2^24
-      o[x] = static_cast<std::uint8_t>(std::min(static_cast<int>(s * (1.f / 65536.f)), 255));
+      const float v = a[x] * d0 + b[x] * d1 + 32768.f;  // exact: integers below 2^24
+      o[x] = static_cast<std::uint8_t>(std::min(static_cast<int>(v * (1.f / 65536.f)), 255));
     }
   }
 }
