@@ -47,6 +47,7 @@
 
 #include "reid/core/image_view.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
+#include "reid/descriptors/orb.hpp"
 #include "reid/descriptors/window_border.hpp"
 #include "reid/keypoints/keypoint.hpp"
 #include "reid/opencv/convert.hpp"
@@ -134,7 +135,7 @@ class Orb {
   struct Setting {
     float scale_factor = 1.2f;      ///< s: ratio between pyramid levels (OpenCV's default); used in (1, 1.9]
     float patch_radius_px = 15.5f;  ///< radius the 31x31 patch covers at level 0: maps r to L
-    int max_level = 12;             ///< larger radii are described at this level
+    int max_level = 12;             ///< larger radii are described at this level (at most 30)
     /// A keypoint whose window does not fit in its level: kRefuse leaves it undescribed;
     /// kReflect101 / kReplicate describe it on the grey image padded by that border model
     /// (by 25 s^L + 2 pixels, the window's reach at its level). Keypoints whose window fits are
@@ -147,34 +148,32 @@ class Orb {
   Orb() = default;
   explicit Orb(Setting s) : setting(s) {}
 
-  /// Pyramid level L(r) for an Eq. 1 radius r in pixels (see the file comment); 0 for bad r.
-  [[nodiscard]] int level_for(float radius) const noexcept {
-    if (!std::isfinite(radius) || !(radius > 0.f) || !valid_setting()) return 0;
-    const double l = std::log(static_cast<double>(radius) / static_cast<double>(setting.patch_radius_px)) /
-                     std::log(static_cast<double>(setting.scale_factor));
-    if (!(l > 0.0)) return 0;
-    return static_cast<int>(std::min(std::round(l), static_cast<double>(setting.max_level)));
+  /// The core policy with this Setting: the adapter's level, scale, setting and keypoint rules
+  /// are reid::Orb's, so both describe the same keypoints at the same levels.
+  [[nodiscard]] reid::Orb core() const noexcept {
+    reid::Orb::Setting c;
+    c.scale_factor = setting.scale_factor;
+    c.patch_radius_px = setting.patch_radius_px;
+    c.max_level = setting.max_level;
+    c.border = setting.border;
+    return reid::Orb{c};
   }
+
+  /// Pyramid level L(r) for an Eq. 1 radius r in pixels (see the file comment); 0 for bad r.
+  [[nodiscard]] int level_for(float radius) const noexcept { return core().level_for(radius); }
 
   /// s^L as OpenCV computes it: (float)pow((double)scaleFactor, L).
-  [[nodiscard]] float layer_scale(int level) const noexcept {
-    return static_cast<float>(std::pow(static_cast<double>(setting.scale_factor), static_cast<double>(level)));
-  }
+  [[nodiscard]] float layer_scale(int level) const noexcept { return core().layer_scale(level); }
 
-  /// True when the Setting can be used (scale factor in (1, 1.9], positive radius, max_level >= 0).
-  /// A factor near 2 would send OpenCV's resize down its INTER_AREA branch, which this policy
-  /// does not reproduce.
-  [[nodiscard]] bool valid_setting() const noexcept {
-    return setting.scale_factor > 1.f && setting.scale_factor <= 1.9f && setting.patch_radius_px > 0.f &&
-           std::isfinite(setting.patch_radius_px) && setting.max_level >= 0;
-  }
+  /// True when the Setting can be used: reid::Orb::valid_setting (scale factor in (1, 1.9], finite
+  /// positive radius, 0 <= max_level <= 30). A factor near 2 would send OpenCV's resize down its
+  /// INTER_AREA branch, which this policy does not reproduce; levels above 30 (s^30 >= 237 at
+  /// s = 1.2: windows of over 12,000 pixels) fit no image.
+  [[nodiscard]] bool valid_setting() const noexcept { return core().valid_setting(); }
 
   /// True when `k` can be described in some image: usable, finite position, radius and
-  /// angle, radius > 0. (Whether its window fits is a question of the image.)
-  [[nodiscard]] static bool valid_keypoint(const Keypoint& k) noexcept {
-    return k.usable() && std::isfinite(k.x) && std::isfinite(k.y) && std::isfinite(k.radius) && k.radius > 0.f &&
-           std::isfinite(k.angle);
-  }
+  /// angle, radius > 0 (reid::Orb::valid_keypoint). (Whether its window fits is a question of the image.)
+  [[nodiscard]] static bool valid_keypoint(const Keypoint& k) noexcept { return reid::Orb::valid_keypoint(k); }
 
   /// Rows of all keypoints: row i at rows + 32 i, ok[i] = 1 when described (else a zero row).
   void compute(const ImageView& image, const std::vector<Keypoint>& kps, std::uint8_t* rows,
@@ -194,12 +193,7 @@ class Orb {
   }
 
   /// OpenCV's angle (clockwise degrees in [0, 360)) for a reid angle (counter-clockwise).
-  [[nodiscard]] static float opencv_angle(float reid_angle) noexcept {
-    float a = std::fmod(-reid_angle, 360.f);
-    if (a < 0.f) a += 360.f;
-    if (a == 0.f || a >= 360.f) a = 0.f;
-    return a;
-  }
+  [[nodiscard]] static float opencv_angle(float reid_angle) noexcept { return reid::Orb::opencv_angle(reid_angle); }
 
  private:
   /// The keypoints compute_impl refused, described on the image padded through the border model.
