@@ -159,6 +159,19 @@ TEST(IntegralImage, OfAWindowEqualsTheScalarTableForEveryWidth) {
   }
 }
 
+TEST(IntegralImage, OfAWhiteWindowIsExactAtEveryWidth) {
+  // The row prefix runs eight pixels at a time in 16-bit lanes: all-255 rows are its largest sums.
+  cv::Mat img(6, 70, CV_8UC1, cv::Scalar(255));
+  const ImageView v = *reid::opencv::view_of(img);
+  reid::detail::IntegralScratch s;
+  for (int w = 1; w <= 70; ++w) {
+    const auto ii = reid::detail::integral_window(v, {0, 0, w - 1, 5}, s);
+    for (int y = 0; y <= 6; ++y)
+      for (int x = 0; x <= w; ++x)
+        ASSERT_EQ(ii.table[static_cast<std::size_t>(y * (w + 1) + x)], 255 * x * y) << "width " << w << " at " << x;
+  }
+}
+
 TEST(HaarResponse, OfARampIsItsSlopeAlongAndZeroAcrossAtEverySize) {
   // grey = 3x + 2y + 10: dx = 3 and dy = 2 grey levels per pixel, exactly, at every side
   cv::Mat img(40, 40, CV_8UC1);

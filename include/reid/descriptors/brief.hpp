@@ -131,13 +131,8 @@ struct Plan {
 
 /// Per-thread scratch of reid::Brief: grown to the largest window seen, never shrunk.
 struct Scratch {
-  IntegralScratch integral;
+  WindowBatch<Plan> batch;
   GreyPatchScratch patch;
-  std::vector<Plan> plans;
-  std::vector<std::size_t> index;
-  std::vector<PixelRect> regions, boxes;
-  std::vector<std::uint8_t> outside;
-  std::vector<int> group;
 };
 inline Scratch& scratch() {
   thread_local Scratch s;
@@ -232,31 +227,13 @@ struct Brief {
     std::fill(rows, rows + kps.size() * d, std::uint8_t{0});
     std::fill(ok, ok + kps.size(), std::uint8_t{0});
     if (image.empty()) return;
-    detail::brief::Scratch& s = detail::brief::scratch();
-    s.plans.clear();
-    s.index.clear();
-    s.regions.clear();
-    s.outside.clear();
-    for (std::size_t i = 0; i < kps.size(); ++i) {
-      detail::brief::Plan p;
-      if (!plan(kps[i], image.width, image.height, p)) continue;
-      s.plans.push_back(p);
-      s.index.push_back(i);
-      s.regions.push_back(p.region);
-      s.outside.push_back(p.outside ? 1 : 0);
-    }
-    // keypoints whose patches overlap share one integral image (same rows: box sums are exact)
-    const std::size_t n = s.plans.size();
-    detail::share_windows(s.regions.data(), s.outside.data(), n, s.group, s.boxes, setting.share_windows);
-    for (std::size_t g = 0; g < n; ++g) {
-      if (s.group[g] != static_cast<int>(g)) continue;
-      const detail::IntegralImage ii =
-          detail::integral_window(image, s.boxes[g], s.integral,
-                                  s.outside[g] ? detail::border_of(setting.border) : detail::Border::kReflect101);
-      for (std::size_t i = 0; i < n; ++i)
-        if (s.group[i] == static_cast<int>(g))
-          ok[s.index[i]] = box_tests(ii, s.plans[i], rows + s.index[i] * d) ? 1 : 0;
-    }
+    detail::describe_in_shared_windows(
+        image, kps.data(), kps.size(), detail::brief::scratch().batch, setting.share_windows,
+        detail::border_of(setting.border),
+        [&](const Keypoint& kp, detail::brief::Plan& p) { return plan(kp, image.width, image.height, p); },
+        [&](const detail::IntegralImage& ii, const detail::brief::Plan& p, std::size_t i) {
+          ok[i] = box_tests(ii, p, rows + i * d) ? 1 : 0;
+        });
   }
 
   /// Row of one keypoint; false (row zeroed) when it cannot be described.
@@ -295,23 +272,33 @@ struct Brief {
     return true;
   }
 
-  /// Box-smoothed tests of planned keypoint p on an integral image holding its region.
+  /// Box-smoothed tests of planned keypoint p on an integral image holding its region. Two
+  /// passes: the table index of every test point's box (the pattern scaled and rounded, as
+  /// centre + round(k q / 16)), then each box sum as four reads at fixed corner offsets.
   bool box_tests(const detail::IntegralImage& ii, const detail::brief::Plan& p, std::uint8_t* row) const {
     std::fill(row, row + dims, std::uint8_t{0});
     const std::vector<detail::brief::Pair>& pat = detail::brief::pattern();
     const float step = p.k / static_cast<float>(detail::brief::kSubpixel);
-    const auto at = [&](int q, int c) { return c + detail::round_to_int(static_cast<float>(q) * step); };
-    std::uint8_t* bytes = row;
+    const auto off = [&](int q) { return detail::round_to_int(static_cast<float>(q) * step); };
     const int h = p.box_half;
-    const auto sum = [&](int x, int y) { return ii.box(x - h, y - h, x + h + 1, y + h + 1); };
-    std::int32_t mn = 0, mx = 0;
+    const std::ptrdiff_t S = static_cast<std::ptrdiff_t>(ii.width) + 1;
+    // box [x - h, x + h + 1) x [y - h, y + h + 1): top-left table entry and the other corners
+    const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(p.cy - h - ii.y0) * S + (p.cx - h - ii.x0);
+    const std::ptrdiff_t right = 2 * h + 1, down = right * S, diag = right + down;
+    std::ptrdiff_t idx[2 * Bits];
     for (int i = 0; i < Bits; ++i) {
       const detail::brief::Pair& t = pat[static_cast<std::size_t>(i)];
-      const std::int32_t a = sum(at(t.x1, p.cx), at(t.y1, p.cy)), b = sum(at(t.x2, p.cx), at(t.y2, p.cy));
-      if (i == 0) mn = mx = a;
-      mn = std::min({mn, a, b});
-      mx = std::max({mx, a, b});
-      bytes[i >> 3] = static_cast<std::uint8_t>(bytes[i >> 3] | ((a < b ? 1u : 0u) << (i & 7)));
+      idx[2 * i] = base + static_cast<std::ptrdiff_t>(off(t.y1)) * S + off(t.x1);
+      idx[2 * i + 1] = base + static_cast<std::ptrdiff_t>(off(t.y2)) * S + off(t.x2);
+    }
+    const std::int32_t* T = ii.table;
+    const auto sum = [&](std::ptrdiff_t i) { return T[i + diag] - T[i + right] - T[i + down] + T[i]; };
+    std::int32_t mn = sum(idx[0]), mx = mn;
+    for (int i = 0; i < Bits; ++i) {
+      const std::int32_t a = sum(idx[2 * i]), b = sum(idx[2 * i + 1]);
+      mn = std::min(mn, std::min(a, b));
+      mx = std::max(mx, std::max(a, b));
+      row[i >> 3] = static_cast<std::uint8_t>(row[i >> 3] | ((a < b ? 1u : 0u) << (i & 7)));
     }
     const float area = static_cast<float>((2 * h + 1) * (2 * h + 1));
     if (!((static_cast<float>(mx) - static_cast<float>(mn)) / area > setting.min_contrast)) {
@@ -328,7 +315,7 @@ struct Brief {
     detail::brief::Scratch& s = detail::brief::scratch();
     const detail::Border rule = p.outside ? detail::border_of(setting.border) : detail::Border::kReflect101;
     if (setting.smoothing == BriefSmoothing::kBox)
-      return box_tests(detail::integral_window(image, p.region, s.integral, rule), p, row);
+      return box_tests(detail::integral_window(image, p.region, s.batch.integral, rule), p, row);
     // Gaussian: the smoothed patch itself, read at the test points
     const std::vector<detail::brief::Pair>& pat = detail::brief::pattern();
     const float step = p.k / static_cast<float>(detail::brief::kSubpixel);

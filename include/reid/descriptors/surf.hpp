@@ -87,12 +87,7 @@ struct Plan {
 
 /// Per-thread scratch of reid::Surf: grown to the largest window seen, never shrunk.
 struct Scratch {
-  IntegralScratch integral;
-  std::vector<Plan> plans;
-  std::vector<std::size_t> index;
-  std::vector<PixelRect> regions, boxes;
-  std::vector<std::uint8_t> outside;
-  std::vector<int> group;
+  WindowBatch<Plan> batch;
 };
 inline Scratch& scratch() {
   thread_local Scratch s;
@@ -201,30 +196,12 @@ struct Surf {
     std::fill(rows, rows + kps.size() * d, 0.f);
     std::fill(ok, ok + kps.size(), std::uint8_t{0});
     if (image.empty()) return;
-    Scratch& s = scratch();
-    s.plans.clear();
-    s.index.clear();
-    s.regions.clear();
-    s.outside.clear();
-    for (std::size_t i = 0; i < kps.size(); ++i) {
-      Plan p;
-      if (!plan(kps[i], image.width, image.height, p)) continue;
-      s.plans.push_back(p);
-      s.index.push_back(i);
-      s.regions.push_back(p.region);
-      s.outside.push_back(p.outside ? 1 : 0);
-    }
-    // keypoints whose windows overlap share one integral image (same rows: box sums are exact)
-    const std::size_t n = s.plans.size();
-    detail::share_windows(s.regions.data(), s.outside.data(), n, s.group, s.boxes, setting.share_windows);
-    for (std::size_t g = 0; g < n; ++g) {
-      if (s.group[g] != static_cast<int>(g)) continue;
-      const detail::IntegralImage ii =
-          detail::integral_window(image, s.boxes[g], s.integral,
-                                  s.outside[g] ? detail::border_of(setting.border) : detail::Border::kReflect101);
-      for (std::size_t i = 0; i < n; ++i)
-        if (s.group[i] == static_cast<int>(g)) ok[s.index[i]] = describe(ii, s.plans[i], rows + s.index[i] * d) ? 1 : 0;
-    }
+    detail::describe_in_shared_windows(
+        image, kps.data(), kps.size(), scratch().batch, setting.share_windows, detail::border_of(setting.border),
+        [&](const Keypoint& kp, Plan& p) { return plan(kp, image.width, image.height, p); },
+        [&](const detail::IntegralImage& ii, const Plan& p, std::size_t i) {
+          ok[i] = describe(ii, p, rows + i * d) ? 1 : 0;
+        });
   }
 
   /// Descriptor of one keypoint; false (row zeroed) when it cannot be described.
@@ -358,7 +335,7 @@ struct Surf {
   }
 
   [[nodiscard]] detail::IntegralImage integral(const ImageView& image, const detail::surf::Plan& p) const {
-    return detail::integral_window(image, p.region, detail::surf::scratch().integral,
+    return detail::integral_window(image, p.region, detail::surf::scratch().batch.integral,
                                    p.outside ? detail::border_of(setting.border) : detail::Border::kReflect101);
   }
 

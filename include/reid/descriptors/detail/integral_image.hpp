@@ -27,6 +27,7 @@
 #endif
 
 #include "reid/core/image_view.hpp"
+#include "reid/core/keypoint.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
 
 namespace reid::detail {
@@ -73,71 +74,6 @@ inline void integral_of(const T* grey, int w, int h, std::ptrdiff_t stride, std:
   }
 }
 
-/// Grey values (reid::gray_from_rgb, exactly) of n pixels of format F whose first byte is at p.
-/// The colour layouts are deinterleaved by the vectoriser only with SSSE3 or better, so on
-/// x86-64 an AVX2 copy of the loop is chosen at run time when the CPU has it (the result is
-/// the same integer grey either way); elsewhere the portable loop runs.
-template <int Ch, int R, int G, int B>
-inline void grey_span_portable(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
-  for (int k = 0; k < n; ++k, p += Ch) out[k] = gray_from_rgb(p[R], p[G], p[B]);
-}
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(REID_NO_RUNTIME_DISPATCH)
-template <int Ch, int R, int G, int B>
-__attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
-  for (int k = 0; k < n; ++k) {
-    const unsigned r = p[Ch * k + R], g = p[Ch * k + G], b = p[Ch * k + B];
-    out[k] = static_cast<std::uint8_t>((r * 9798u + g * 19235u + b * 3735u + (1u << 14)) >> 15);
-  }
-}
-/// Whether the CPU runs AVX2 (asked once).
-[[nodiscard]] inline bool cpu_has_avx2() noexcept {
-  static const bool yes = __builtin_cpu_supports("avx2") != 0;
-  return yes;
-}
-template <int Ch, int R, int G, int B>
-inline void grey_span_of(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
-  if (cpu_has_avx2())
-    grey_span_avx2<Ch, R, G, B>(p, n, out);
-  else
-    grey_span_portable<Ch, R, G, B>(p, n, out);
-}
-#else
-template <int Ch, int R, int G, int B>
-inline void grey_span_of(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
-  grey_span_portable<Ch, R, G, B>(p, n, out);
-}
-#endif
-
-/// Grey values of pixels x0 .. x0 + n - 1 of row y (all inside the image), like
-/// ImageView::gray_row (same values), faster for colour input (see grey_span_of).
-inline void grey_span(const ImageView& im, int y, int x0, int n, std::uint8_t* out) noexcept {
-  const std::uint8_t* p = im.pixel(x0, y);
-  constexpr auto kRgb = rgb_offsets(PixelFormat::kRGB8);
-  constexpr auto kBgr = rgb_offsets(PixelFormat::kBGR8);
-  switch (im.format) {
-    case PixelFormat::kGray8:
-      std::copy(p, p + n, out);
-      return;
-    case PixelFormat::kRGB8:
-      return grey_span_of<3, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
-    case PixelFormat::kBGR8:
-      return grey_span_of<3, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
-    case PixelFormat::kRGBA8:
-      return grey_span_of<4, kRgb.r, kRgb.g, kRgb.b>(p, n, out);
-    case PixelFormat::kBGRA8:
-      return grey_span_of<4, kBgr.r, kBgr.g, kBgr.b>(p, n, out);
-  }
-}
-
-/// load_grey_row (same values and border rule) for 8-bit output, through grey_span.
-inline void load_grey_row_u8(const ImageView& im, int y, int x0, int w, std::uint8_t* out, Border border) noexcept {
-  const int yr = border_index(y, im.height, border);
-  const int lo = std::max(x0, 0), hi = std::min(x0 + w, im.width);
-  for (int x = x0; x < std::min(lo, x0 + w); ++x) out[x - x0] = im.gray(border_index(x, im.width, border), yr);
-  if (hi > lo) grey_span(im, yr, lo, hi - lo, out + (lo - x0));
-  for (int x = std::max(hi, x0); x < x0 + w; ++x) out[x - x0] = im.gray(border_index(x, im.width, border), yr);
-}
-
 /// Buffers of integral_window, grown to the largest window seen and never shrunk.
 struct IntegralScratch {
   std::vector<std::uint8_t> line;
@@ -145,8 +81,9 @@ struct IntegralScratch {
 };
 
 /// One row of a summed-area table: dst[0] = 0, dst[x + 1] = up[x + 1] + grey[0] + ... + grey[x].
-/// The running sum is a serial chain; with SSE2 it advances four pixels per step (an in-register
-/// prefix sum of four lanes plus the carried total), else one.
+/// The running sum is a serial chain; with SSE2 it advances eight pixels per step: their prefix
+/// sums in 16-bit lanes (at most 8 x 255), widened to two 32-bit vectors, plus the carried total,
+/// so the chain is one add and one shuffle per eight pixels. Without SSE2, one pixel per step.
 inline void integral_row(const std::uint8_t* grey, int w, const std::int32_t* up, std::int32_t* dst) noexcept {
   dst[0] = 0;
   int x = 0;
@@ -154,16 +91,20 @@ inline void integral_row(const std::uint8_t* grey, int w, const std::int32_t* up
 #if defined(__SSE2__)
   const __m128i zero = _mm_setzero_si128();
   __m128i carry = zero;
-  for (; x + 4 <= w; x += 4) {
-    std::int32_t four = 0;
-    std::memcpy(&four, grey + x, 4);
-    __m128i v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(four), zero), zero);
-    v = _mm_add_epi32(v, _mm_slli_si128(v, 4));
-    v = _mm_add_epi32(v, _mm_slli_si128(v, 8));
-    v = _mm_add_epi32(v, carry);
-    carry = _mm_shuffle_epi32(v, 0xFF);
-    const __m128i u = _mm_loadu_si128(reinterpret_cast<const __m128i*>(up + x + 1));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x + 1), _mm_add_epi32(v, u));
+  for (; x + 8 <= w; x += 8) {
+    std::int64_t eight = 0;
+    std::memcpy(&eight, grey + x, 8);
+    __m128i v = _mm_unpacklo_epi8(_mm_cvtsi64_si128(eight), zero);  // 8 x u16
+    v = _mm_add_epi16(v, _mm_slli_si128(v, 2));
+    v = _mm_add_epi16(v, _mm_slli_si128(v, 4));
+    v = _mm_add_epi16(v, _mm_slli_si128(v, 8));
+    const __m128i lo = _mm_add_epi32(_mm_unpacklo_epi16(v, zero), carry);
+    const __m128i hi = _mm_add_epi32(_mm_unpackhi_epi16(v, zero), carry);
+    carry = _mm_shuffle_epi32(hi, 0xFF);
+    const __m128i u0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(up + x + 1));
+    const __m128i u1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(up + x + 5));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x + 1), _mm_add_epi32(lo, u0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x + 5), _mm_add_epi32(hi, u1));
   }
   run = _mm_cvtsi128_si32(carry);
 #endif
@@ -222,6 +163,51 @@ inline void share_windows(const PixelRect* regions, const std::uint8_t* outside,
         }
       }
     }
+  }
+}
+
+/// Per-thread buffers of describe_in_shared_windows for one descriptor's Plan type (a struct with
+/// `PixelRect region` and `bool outside`): grown to the largest batch and window seen, never shrunk.
+template <class Plan>
+struct WindowBatch {
+  IntegralScratch integral;
+  std::vector<Plan> plans;
+  std::vector<std::size_t> index;  ///< keypoint of each plan
+  std::vector<PixelRect> regions, boxes;
+  std::vector<std::uint8_t> outside;
+  std::vector<int> group;
+};
+
+/// The batch path BRIEF and SURF share: plans each of `count` keypoints with
+/// `plan(const Keypoint&, Plan&) -> bool` (false: not described), groups the planned windows
+/// that overlap (share_windows, when `share`), builds one integral image per group (pixels
+/// outside the image through `border` for groups whose regions leave it) and calls
+/// `describe(const IntegralImage&, const Plan&, std::size_t keypoint)` for each member. The
+/// caller has cleared its rows and flags. Steady-state calls allocate nothing.
+template <class Plan, class PlanFn, class DescribeFn>
+inline void describe_in_shared_windows(const ImageView& image, const Keypoint* kps, std::size_t count,
+                                       WindowBatch<Plan>& s, bool share, Border border, PlanFn&& plan,
+                                       DescribeFn&& describe) {
+  s.plans.clear();
+  s.index.clear();
+  s.regions.clear();
+  s.outside.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    Plan p;
+    if (!plan(kps[i], p)) continue;
+    s.plans.push_back(p);
+    s.index.push_back(i);
+    s.regions.push_back(p.region);
+    s.outside.push_back(p.outside ? 1 : 0);
+  }
+  // keypoints whose windows overlap share one integral image (same rows: box sums are exact)
+  const std::size_t n = s.plans.size();
+  share_windows(s.regions.data(), s.outside.data(), n, s.group, s.boxes, share);
+  for (std::size_t g = 0; g < n; ++g) {
+    if (s.group[g] != static_cast<int>(g)) continue;
+    const IntegralImage ii = integral_window(image, s.boxes[g], s.integral, s.outside[g] ? border : Border::kReflect101);
+    for (std::size_t i = 0; i < n; ++i)
+      if (s.group[i] == static_cast<int>(g)) describe(ii, s.plans[i], s.index[i]);
   }
 }
 
