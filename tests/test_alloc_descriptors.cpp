@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "reid/descriptors/shifted.hpp"
 #include "reid/descriptors/sift.hpp"
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
@@ -148,6 +150,34 @@ TEST(DescriptorAllocations, SiftSingleKeypointCallAllocatesNothingAfterWarmUp) {
     for (const auto& k : kps) EXPECT_TRUE(sift(v, k, row));
   });
   std::printf("[ alloc    ] reid::Sift::operator(), 20 keypoints: %ld operator new, %ld malloc\n", c.news, c.mallocs);
+  EXPECT_EQ(c.news, 0);
+  EXPECT_EQ(c.mallocs, 0);
+}
+
+TEST(DescriptorAllocations, ShiftedSingleKeypointCallGivesTheBatchRowAndAllocatesNothing) {
+  // operator() goes through the pointer form of compute: no per-thread vector of one keypoint.
+  const cv::Mat img = texture(640, 480);
+  const reid::ImageView v = *reid::opencv::view_of(img);
+  const auto kps = twenty_keypoints(640, 480);
+  const reid::Shifted<reid::Sift> shifted;
+  constexpr auto d = static_cast<std::size_t>(reid::Shifted<reid::Sift>::dims);
+  std::vector<float> batch(kps.size() * d), row(d);
+  std::vector<std::uint8_t> ok(kps.size());
+  shifted.compute(v, kps, batch.data(), ok.data());
+  for (int warm = 0; warm < 2; ++warm)
+    for (const auto& k : kps) (void)shifted(v, k, row.data());
+  int described = 0;
+  const Counts c = count([&] {
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      const bool got = shifted(v, kps[i], row.data());
+      described += got ? 1 : 0;
+      EXPECT_EQ(got, ok[i] != 0) << i;
+      EXPECT_TRUE(std::equal(row.begin(), row.end(), batch.begin() + static_cast<std::ptrdiff_t>(i * d))) << i;
+    }
+  });
+  std::printf("[ alloc    ] reid::Shifted<Sift>::operator(), 20 keypoints: %ld operator new, %ld malloc\n", c.news,
+              c.mallocs);
+  EXPECT_GT(described, 0);
   EXPECT_EQ(c.news, 0);
   EXPECT_EQ(c.mallocs, 0);
 }

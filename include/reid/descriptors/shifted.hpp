@@ -100,13 +100,19 @@ struct Shifted {
   /// Rows of every keypoint (row i at rows + dims i; ok[i] = 1 when its centre was described,
   /// else the row is zero). Uses D's batch form when it has one.
   void compute(const ImageView& image, const std::vector<Keypoint>& kps, value_type* rows, std::uint8_t* ok) const {
-    if (kps.empty()) return;
-    REID_CHECK(rows != nullptr && ok != nullptr, "rows and ok must hold one entry per keypoint");
+    compute(image, kps.data(), kps.size(), rows, ok);
+  }
+
+  /// Pointer form of compute (count keypoints at kps), which operator() uses: no container.
+  void compute(const ImageView& image, const Keypoint* kps, std::size_t count, value_type* rows,
+               std::uint8_t* ok) const {
+    if (count == 0) return;
+    REID_CHECK(kps != nullptr && rows != nullptr && ok != nullptr, "kps, rows and ok must hold one entry per keypoint");
     auto& s = detail::shifted::scratch<value_type>();
-    const std::size_t n = kps.size(), k = kShiftPositions, b = static_cast<std::size_t>(block);
+    const std::size_t n = count, k = kShiftPositions, b = static_cast<std::size_t>(block);
     s.kps.clear();
-    for (const Keypoint& kp : kps) {
-      const auto ps = positions(kp);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ps = positions(kps[i]);
       s.kps.insert(s.kps.end(), ps.begin(), ps.end());
     }
     s.rows.assign(n * k * b, value_type{});
@@ -134,10 +140,8 @@ struct Shifted {
   /// Row of one keypoint; false (row zeroed) when its centre cannot be described.
   bool operator()(const ImageView& image, const Keypoint& kp, value_type* row) const {
     REID_CHECK(row != nullptr, "row must hold dims values");
-    thread_local std::vector<Keypoint> one(1);  // per thread, allocated once
-    one[0] = kp;
     std::uint8_t ok = 0;
-    compute(image, one, row, &ok);
+    compute(image, &kp, 1, row, &ok);
     return ok != 0;
   }
 };
