@@ -201,7 +201,8 @@ TEST(OrbWindowResize, EdgeAndOneColumnWindowsMatchOpenCvBitForBit) {
     cv::Mat ref;
     cv::resize(src, ref, cv::Size(dw, dh), 0, 0, cv::INTER_LINEAR_EXACT);
     // last column / last row / first column, one or a few pixels wide
-    const int x0 = t % 3 == 0 ? dw - 1 : (t % 3 == 1 ? 0 : dw - 1 - static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw)));
+    const int x0 =
+        t % 3 == 0 ? dw - 1 : (t % 3 == 1 ? 0 : dw - 1 - static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw)));
     const int x1 = t % 3 == 1 ? 0 : dw - 1;
     const int y0 = t % 4 < 2 ? dh - 1 : 0, y1 = dh - 1;
     int sx0, sx1, sy0, sy1;

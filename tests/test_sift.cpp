@@ -233,6 +233,31 @@ Converted convert(const cv::Mat& bgr, PixelFormat f, int pad = 0) {
 
 // ---- agreement with OpenCV ----------------------------------------------------------------
 
+TEST(GaussianBlur, Avx2CopyGivesThePortableCopysValuesBitForBit) {
+  // blur_separable may run its AVX2 copy; SIFT's rows must not depend on the CPU.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  reid::test::SplitMix64 rng{21};
+  std::vector<float> kernel;
+  std::vector<double> work;
+  for (int t = 0; t < 30; ++t) {
+    const double sigma = 0.6 + 0.2 * static_cast<double>(t);
+    const int m = reid::detail::gaussian_kernel(sigma, kernel, work);
+    const int w_in = 2 * m + 1 + static_cast<int>(rng.next() % 40),
+              h_in = 2 * m + 1 + static_cast<int>(rng.next() % 40);
+    std::vector<float> in(static_cast<std::size_t>(w_in * h_in));
+    for (float& v : in) v = static_cast<float>(rng.next() % 256);
+    const auto out_n = static_cast<std::size_t>((w_in - 2 * m) * (h_in - 2 * m));
+    std::vector<float> tmp(static_cast<std::size_t>(h_in * (w_in - 2 * m))), a(out_n), b(out_n);
+    reid::detail::blur_separable_body(in.data(), w_in, h_in, kernel.data(), m, tmp.data(), a.data());
+    reid::detail::blur_separable_avx2(in.data(), w_in, h_in, kernel.data(), m, tmp.data(), b.data());
+    for (std::size_t i = 0; i < out_n; ++i) ASSERT_EQ(a[i], b[i]) << "sigma " << sigma << " at " << i;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(SiftMatchesOpenCv, OnAProceduralTextureAt640x480) {
   expect_rows_match_opencv(procedural_image(640, 480, 11), keypoints_inside(640, 480, 1), "procedural_640x480");
 }

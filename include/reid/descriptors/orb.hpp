@@ -291,7 +291,7 @@ class Orb {
       if (w0.px.size() < crop) w0.px.resize(crop);
       for (int y = 0; y < w0.h; ++y)
         detail::load_grey_row_u8(image, w0.y0 + y - pad, w0.x0 - pad, w0.w,
-                              w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w0.w), rule);
+                                 w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w0.w), rule);
       int cur = 0;
       for (int l = 1; l <= L; ++l) {
         const auto u = static_cast<std::size_t>(l);

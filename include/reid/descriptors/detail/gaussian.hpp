@@ -57,7 +57,7 @@ inline int gaussian_kernel(double sigma, std::vector<float>& k, std::vector<doub
 
 /// The body of blur_separable (below), compiled into each of its copies.
 REID_DISPATCH_INLINE void blur_separable_body(const float* in, int w_in, int h_in, const float* k, int m, float* tmp,
-                                             float* out) noexcept {
+                                              float* out) noexcept {
   const int w = w_in - 2 * m, h = h_in - 2 * m;
   const float* kc = k + m;  // centre tap
   for (int y = 0; y < h_in; ++y) {

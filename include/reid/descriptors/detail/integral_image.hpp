@@ -205,7 +205,8 @@ inline void describe_in_shared_windows(const ImageView& image, const Keypoint* k
   share_windows(s.regions.data(), s.outside.data(), n, s.group, s.boxes, share);
   for (std::size_t g = 0; g < n; ++g) {
     if (s.group[g] != static_cast<int>(g)) continue;
-    const IntegralImage ii = integral_window(image, s.boxes[g], s.integral, s.outside[g] ? border : Border::kReflect101);
+    const IntegralImage ii =
+        integral_window(image, s.boxes[g], s.integral, s.outside[g] ? border : Border::kReflect101);
     for (std::size_t i = 0; i < n; ++i)
       if (s.group[i] == static_cast<int>(g)) describe(ii, s.plans[i], s.index[i]);
   }

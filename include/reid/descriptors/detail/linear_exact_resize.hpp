@@ -154,7 +154,8 @@ inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, i
   const int r_lo = ty[static_cast<std::size_t>(dy0)].i0, r_hi = ty[static_cast<std::size_t>(dy0 + dh - 1)].i1;
   const int nrows = r_hi - r_lo + 1;
   const std::size_t hstride = (udw + 7) & ~std::size_t{7};
-  if (s.rows.size() < hstride * static_cast<std::size_t>(nrows)) s.rows.resize(hstride * static_cast<std::size_t>(nrows));
+  if (s.rows.size() < hstride * static_cast<std::size_t>(nrows))
+    s.rows.resize(hstride * static_cast<std::size_t>(nrows));
   const auto uw = static_cast<std::size_t>(src.w);
   for (int r = 0; r < nrows; ++r) {
     const std::uint8_t* p = src.px.data() + static_cast<std::size_t>(r_lo + r - src.y0) * uw;

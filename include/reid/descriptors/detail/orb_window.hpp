@@ -17,7 +17,6 @@
 #include "reid/descriptors/detail/linear_exact_resize.hpp"
 #include "reid/descriptors/detail/orb_pattern.hpp"
 
-
 namespace reid::detail {
 
 namespace orb {
@@ -144,12 +143,12 @@ inline void sample_row(const std::uint8_t* sm, const std::int16_t* offsets, std:
 /// function compiled for FMA) or `fused` (the same value, see the file comment of orb.hpp).
 template <bool kHardwareFma>
 REID_DISPATCH_INLINE void smooth_body(const LevelWindow& top, int cx, int cy, int reach, float* tmp,
-                                 std::uint8_t* out) noexcept {
+                                      std::uint8_t* out) noexcept {
   const auto fma = [](float a, float b, float c) {
-    if constexpr (kHardwareFma)
-      return __builtin_fmaf(a, b, c);
-    else
-      return fused(a, b, c);
+#if REID_DISPATCH
+    if constexpr (kHardwareFma) return __builtin_fmaf(a, b, c);
+#endif
+    return fused(a, b, c);
   };
   const auto stride = static_cast<std::ptrdiff_t>(top.w);
   const float g[7] = {kBlurTaps[0], kBlurTaps[1], kBlurTaps[2], kBlurTaps[3], kBlurTaps[2], kBlurTaps[1], kBlurTaps[0]};
