@@ -119,7 +119,25 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
     const float* pdown = prow + pw;
     const float wi = wr[i + e];
     const float fi = static_cast<float>(i);
-    for (int j = jlo; j <= jhi; ++j) {
+    // Only the columns near the rotated grid's chord through this row can pass the test below:
+    // -1 < j sin_t + fi cos_t + half < d and the same for cbin; the interval is widened by two
+    // columns for rounding, and the exact test still decides.
+    int lo = jlo, hi = jhi;
+    const auto narrow = [&](float a, float b) {
+      if (a == 0.f) {
+        if (!(b > -1.f && b < static_cast<float>(d))) hi = lo - 1;
+        return;
+      }
+      float t0 = (-1.f - b) / a, t1 = (static_cast<float>(d) - b) / a;
+      if (t0 > t1) std::swap(t0, t1);
+      t0 = std::clamp(t0, -1e6f, 1e6f);
+      t1 = std::clamp(t1, -1e6f, 1e6f);
+      lo = std::max(lo, static_cast<int>(t0) - 2);
+      hi = std::min(hi, static_cast<int>(t1) + 2);
+    };
+    narrow(sin_t, fi * cos_t + half);
+    narrow(cos_t, -fi * sin_t + half);
+    for (int j = lo; j <= hi; ++j) {
       const float fj = static_cast<float>(j);
       const float rbin = (fj * sin_t + fi * cos_t) + half;
       const float cbin = (fj * cos_t - fi * sin_t) + half;
@@ -149,10 +167,13 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
   // 3. trilinear interpolation into the 8 neighbouring (row, column, orientation) bins of a
   //    (d+2) x (d+2) x (n+2) histogram. Bins are > -1 (rows, columns) and > -n
   //    (orientation), so truncation of the shifted value is the floor.
+  //    Neighbouring samples hit the same bins, so consecutive updates of one histogram would wait
+  //    on each other's stores: even and odd samples go to two copies, summed afterwards.
   constexpr int hist_len = (d + 2) * (d + 2) * (n + 2);
-  float* hist = sized(s.hist, hist_len);
-  std::fill(hist, hist + hist_len, 0.f);
+  float* hist_pair = sized(s.hist, 2 * hist_len);
+  std::fill(hist_pair, hist_pair + 2 * hist_len, 0.f);
   for (std::size_t k = 0; k < count; ++k) {
+    float* hist = hist_pair + (k & 1) * hist_len;
     float rbin = sr[k], cbin = sc[k], obin = (so[k] - ori) * bins_per_deg;
     const float mag = sw[k];
     // rbin + 1 can round up to d + 1 for rbin just below d; keep such a sample in the last
@@ -183,6 +204,8 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
     h[row_stride + col] += v_rco110;
     h[row_stride + col + 1] += v_rco111;
   }
+  float* hist = hist_pair;
+  for (int i = 0; i < hist_len; ++i) hist[i] += hist_pair[hist_len + i];
   // Orientation is circular: fold the two wrap-around bins back, drop the border cells.
   float raw[d * d * n];
   for (int a = 0; a < d; ++a)
