@@ -167,18 +167,11 @@ inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, i
       for (; x + 8 <= udw; x += 8) {
         const std::int32_t* l = s.left.data() + x;
         const auto pair = [&](int k) {
-          std::uint16_t q;
+          std::int16_t q;
           std::memcpy(&q, p + l[k], 2);
-          return static_cast<int>(q);
+          return q;
         };
-        __m128i v = _mm_cvtsi32_si128(pair(0));
-        v = _mm_insert_epi16(v, pair(1), 1);
-        v = _mm_insert_epi16(v, pair(2), 2);
-        v = _mm_insert_epi16(v, pair(3), 3);
-        v = _mm_insert_epi16(v, pair(4), 4);
-        v = _mm_insert_epi16(v, pair(5), 5);
-        v = _mm_insert_epi16(v, pair(6), 6);
-        v = _mm_insert_epi16(v, pair(7), 7);
+        const __m128i v = _mm_set_epi16(pair(7), pair(6), pair(5), pair(4), pair(3), pair(2), pair(1), pair(0));
         const __m128i c_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.coeffs.data() + 2 * x));
         const __m128i c_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.coeffs.data() + 2 * x + 8));
         const __m128i lo = _mm_madd_epi16(_mm_unpacklo_epi8(v, zero), c_lo);
