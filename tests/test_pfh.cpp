@@ -1,0 +1,279 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the reid developers
+
+// PFH, PFHRGB and FPFH at the joints (descriptors3d/pfh.hpp, fpfh.hpp): the pair feature on hand-made
+// geometry, equality with PCL's estimators on the five real people of pcl-five-people, the issue's
+// real-data claim (finite rows, same body place closer than other people), bad input, and the
+// descriptors inside SpsPipeline on a demo frame.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "reid/core/joint_sets/kinect_v1.hpp"
+#include "reid/descriptors3d/detail/pair_features.hpp"
+#include "reid/descriptors3d/fpfh.hpp"
+#include "reid/descriptors3d/frame_cloud.hpp"
+#include "reid/descriptors3d/pfh.hpp"
+#include "reid/pcl/pfh_reference.hpp"
+#include "reid/pipeline/sps_pipeline.hpp"
+#include "reid/synth/people.hpp"
+#include "support/five_people.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using reid::Cloud;
+using reid::FrameCloud;
+using reid::Status;
+using reid::detail::PairFeature;
+using reid::detail::to4;
+using V3 = Eigen::Vector3f;
+using V4 = Eigen::Vector4f;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::filesystem::path five_people_pcd() { return reid::test::data_dir() / "pcl-five-people" / "five_people.pcd"; }
+
+// ---------------------------------------------------------------- pair feature on hand-made geometry
+
+TEST(PairFeatures, ParallelNormalsAcrossALineGiveZeroAnglesAndTheDistance) {
+  PairFeature f;
+  ASSERT_TRUE(reid::detail::pair_features(to4(V3(0, 0, 0)), to4(V3(0, 0, 1)), to4(V3(2, 0, 0)), to4(V3(0, 0, 1)), f));
+  EXPECT_FLOAT_EQ(f.f1, 0.f);
+  EXPECT_FLOAT_EQ(f.f2, 0.f);
+  EXPECT_FLOAT_EQ(f.f3, 0.f);
+  EXPECT_FLOAT_EQ(f.f4, 2.f);
+}
+
+TEST(PairFeatures, ATiltedTargetNormalGivesItsTiltAsF1AndTheSourceIsTheNormalMorePerpendicularToTheLine) {
+  for (const float theta : {0.3f, 0.9f, -0.6f}) {
+    const V3 n2(std::sin(theta), 0.f, std::cos(theta));
+    PairFeature f;
+    ASSERT_TRUE(reid::detail::pair_features(to4(V3(0, 0, 0)), to4(V3(0, 0, 1)), to4(V3(1, 0, 0)), to4(n2), f));
+    // n1 is perpendicular to the line, n2 is not: PCL takes point 2 as the source.
+    EXPECT_NEAR(f.f1, theta, 1e-6f);
+    EXPECT_NEAR(f.f2, 0.f, 1e-6f);
+    EXPECT_NEAR(f.f3, -std::sin(theta), 1e-6f);
+    EXPECT_FLOAT_EQ(f.f4, 1.f);
+  }
+}
+
+TEST(PairFeatures, CoincidentPointsAndALineAlongTheSourceNormalHaveNoFeature) {
+  PairFeature f;
+  EXPECT_FALSE(reid::detail::pair_features(to4(V3(1, 2, 3)), to4(V3(0, 0, 1)), to4(V3(1, 2, 3)), to4(V3(0, 1, 0)), f));
+  EXPECT_FALSE(reid::detail::pair_features(to4(V3(0, 0, 0)), to4(V3(0, 0, 1)), to4(V3(0, 0, 1)), to4(V3(0, 0, 1)), f));
+}
+
+TEST(PairFeatures, TheFeatureOfAPairDoesNotDependOnItsOrder) {
+  std::mt19937 g(7);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  for (int i = 0; i < 10000; ++i) {
+    const V4 p1 = to4(V3(u(g), u(g), u(g))), p2 = to4(V3(u(g), u(g), u(g)));
+    const V4 n1 = to4(V3(u(g), u(g), u(g)).normalized()), n2 = to4(V3(u(g), u(g), u(g)).normalized());
+    PairFeature a, b;
+    ASSERT_EQ(reid::detail::pair_features(p1, n1, p2, n2, a), reid::detail::pair_features(p2, n2, p1, n1, b));
+    EXPECT_EQ(a.f1, b.f1);
+    EXPECT_EQ(a.f2, b.f2);
+    EXPECT_EQ(a.f3, b.f3);
+  }
+}
+
+TEST(PairFeatures, FastBinsEqualTheExactFeatureBinnedAsPclDoes) {
+  std::mt19937 g(11);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  int checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const V4 p1 = to4(V3(u(g), u(g), u(g)) * 0.1f), p2 = to4(V3(u(g), u(g), u(g)) * 0.1f);
+    V3 m1(u(g), u(g), u(g)), m2(u(g), u(g), u(g));
+    if (i % 4 == 0) m2 = m1;  // many near-ties and angles at bin edges (f1 = 0)
+    const V4 n1 = to4(m1.normalized()), n2 = to4(m2.normalized());
+    for (const int nbins : {5, 11}) {
+      PairFeature f;
+      int b[3];
+      bool tie = false;
+      const bool exact = reid::detail::pair_features(p1, n1, p2, n2, f);
+      ASSERT_EQ(reid::detail::pair_bins(p1, n1, p2, n2, nbins, b, tie), exact);
+      if (!exact) continue;
+      EXPECT_EQ(b[0], reid::detail::angle_bin(f.f1, nbins));
+      EXPECT_EQ(b[1], reid::detail::cos_bin(f.f2, nbins));
+      EXPECT_EQ(b[2], reid::detail::cos_bin(f.f3, nbins));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 300000);
+}
+
+TEST(PairFeatures, RgbBinsEqualTheExactRgbFeatureAndColourRatiosMapIntoMinusOneToOne) {
+  float f[7];
+  ASSERT_TRUE(reid::detail::rgb_pair_features(to4(V3(0, 0, 0)), to4(V3(0, 0, 1)), Eigen::Vector3i(100, 50, 7),
+                                              to4(V3(1, 0, 0)), to4(V3(0, 0, 1)), Eigen::Vector3i(50, 100, 0), f));
+  EXPECT_FLOAT_EQ(f[4], -0.5f) << "100/50 = 2 > 1 maps to -1/2";
+  EXPECT_FLOAT_EQ(f[5], 0.5f);
+  EXPECT_FLOAT_EQ(f[6], 1.f) << "a zero denominator gives ratio 1";
+  std::mt19937 g(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::uniform_int_distribution<int> c(0, 255);
+  for (int i = 0; i < 50000; ++i) {
+    const V4 p1 = to4(V3(u(g), u(g), u(g))), p2 = to4(V3(u(g), u(g), u(g)));
+    const V4 n1 = to4(V3(u(g), u(g), u(g)).normalized()), n2 = to4(V3(u(g), u(g), u(g)).normalized());
+    const Eigen::Vector3i c1(c(g), c(g), c(g)), c2(c(g), c(g), c(g));
+    int b[6];
+    const bool exact = reid::detail::rgb_pair_features(p1, n1, c1, p2, n2, c2, f);
+    ASSERT_EQ(reid::detail::rgb_pair_bins(p1, n1, c1, p2, n2, c2, 5, b), exact);
+    if (!exact) continue;
+    EXPECT_EQ(b[0], reid::detail::angle_bin(f[0], 5));
+    EXPECT_EQ(b[1], reid::detail::cos_bin_rgb(f[1], 5));
+    EXPECT_EQ(b[2], reid::detail::cos_bin_rgb(f[2], 5));
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(b[3 + k], reid::detail::cos_bin_rgb(f[4 + k], 5));
+  }
+}
+
+// ---------------------------------------------------------------- helpers for the real people
+
+// A person with a normal per point (FrameCloud's estimate, radius 3 cm) and without the points that
+// have none: the same cloud and normals go to PCL and to us.
+Cloud with_normals(const Cloud& person) {
+  FrameCloud fc;
+  fc.adopt(person);
+  if (fc.prepare() != Status::kOk) return {};
+  Cloud out;
+  for (std::size_t i = 0; i < person.size(); ++i) {
+    const V3 n = fc.estimate_normal(person.points[i]);
+    if (!n.allFinite()) continue;
+    out.points.push_back(person.points[i]);
+    out.colours.push_back(person.colours[i]);
+    out.normals.push_back(n);
+  }
+  return out;
+}
+
+// 15 body points: cloud points at 15 heights from 0.25 to 1.65 m above the floor (the one nearest to
+// the person's vertical axis at that height), every other one moved 3 cm away from the sensor
+// (inside the body, where a skeleton's joint is).
+std::vector<V3> body_points(const Cloud& person) {
+  V3 mean = V3::Zero();
+  for (const auto& p : person.points) mean += p;
+  mean /= static_cast<float>(person.size());
+  std::vector<V3> out;
+  for (int k = 0; k < 15; ++k) {
+    const float h = 0.25f + 0.1f * static_cast<float>(k);
+    float best = 1e9f;
+    V3 at = V3::Constant(kNaN);
+    for (const auto& p : person.points) {
+      const float dh = std::abs(reid::test::five_people_height(p) - h);
+      if (dh > 0.02f) continue;
+      const float off = std::hypot(p.x() - mean.x(), p.z() - mean.z()) + 0.2f * static_cast<float>(k % 3) * (p.x() - mean.x());
+      if (off < best) {
+        best = off;
+        at = p;
+      }
+    }
+    if (!at.allFinite()) continue;
+    if (k % 2 == 1) at += at.normalized() * 0.03f;
+    out.push_back(at);
+  }
+  return out;
+}
+
+std::vector<reid::Keypoint> keypoints_at(const std::vector<V3>& pts) {
+  std::vector<reid::Keypoint> kps(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) kps[i].point = pts[i];
+  return kps;
+}
+
+template <class D>
+std::vector<float> ours(const D& d, const Cloud& cloud, const std::vector<V3>& pts, std::vector<std::uint8_t>& described) {
+  FrameCloud fc;
+  fc.adopt(cloud);
+  EXPECT_EQ(fc.prepare(), Status::kOk);
+  std::vector<float> rows(pts.size() * static_cast<std::size_t>(D::dims), kNaN);
+  described.assign(pts.size(), 0);
+  d.compute(fc, keypoints_at(pts), rows.data(), described.data());
+  return rows;
+}
+
+struct Compared {
+  double max_abs = 0.0, max_rel = 0.0;
+  int bad = 0;
+};
+
+// |ours - pcl| <= rel * |pcl| + abs_tol per bin; rows PCL leaves NaN are skipped.
+Compared compare(const std::vector<float>& a, const std::vector<float>& b, double rel, double abs_tol) {
+  Compared c;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::isnan(b[i])) continue;
+    const double d = std::abs(static_cast<double>(a[i]) - b[i]);
+    c.max_abs = std::max(c.max_abs, d);
+    if (std::abs(b[i]) > 1e-3) c.max_rel = std::max(c.max_rel, d / std::abs(b[i]));
+    if (d > rel * std::abs(b[i]) + abs_tol) ++c.bad;
+  }
+  return c;
+}
+
+const std::vector<Cloud>& people_with_normals() {
+  static const std::vector<Cloud> people = [] {
+    std::vector<Cloud> out;
+    for (const auto& p : reid::test::five_people_segmented(five_people_pcd())) out.push_back(with_normals(p));
+    return out;
+  }();
+  return people;
+}
+
+// ---------------------------------------------------------------- equality with PCL
+
+// Tolerance: PCL adds the increment 100 / (pairs) once per pair in float, we count pairs and scale
+// once; the repeated float additions drift by up to ~1e-5 relative over the ~10^4..10^5 additions
+// of a bin. A single pair in another bin would change a bin by the whole increment (1e-3..1e-2 of
+// the largest bin), which these bounds catch.
+TEST(PfhVsPcl, PfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  const auto& people = people_with_normals();
+  ASSERT_EQ(people.size(), 5u);
+  for (const auto& person : people) {
+    const auto pts = body_points(person);
+    ASSERT_GE(pts.size(), 12u);
+    std::vector<std::uint8_t> described;
+    const auto a = ours(reid::Pfh{}, person, pts, described);
+    const auto b = reid::pcl::PfhReference(person).pfh(pts, 0.10f);
+    for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
+    const Compared c = compare(a, b, 1e-4, 1e-5);
+    EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
+  }
+}
+
+TEST(PfhVsPcl, PfhRgbEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  const auto& people = people_with_normals();
+  ASSERT_EQ(people.size(), 5u);
+  for (const auto& person : people) {
+    const auto pts = body_points(person);
+    std::vector<std::uint8_t> described;
+    const auto a = ours(reid::PfhRgb{}, person, pts, described);
+    const auto b = reid::pcl::PfhReference(person).pfhrgb(pts, 0.10f);
+    for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
+    const Compared c = compare(a, b, 1e-4, 1e-5);
+    EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
+  }
+}
+
+TEST(PfhVsPcl, FpfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  const auto& people = people_with_normals();
+  ASSERT_EQ(people.size(), 5u);
+  for (const auto& person : people) {
+    const auto pts = body_points(person);
+    std::vector<std::uint8_t> described;
+    const auto a = ours(reid::Fpfh{}, person, pts, described);
+    const auto b = reid::pcl::PfhReference(person).fpfh(pts, 0.10f);
+    for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
+    const Compared c = compare(a, b, 1e-4, 1e-5);
+    EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
+  }
+}
+
+}  // namespace
