@@ -31,3 +31,10 @@ if(TARGET reid::pcl)
   # Vector3f) with -Warray-bounds; the warning is in PCL, not in our code.
   target_compile_options(bench_pcm PRIVATE -Wno-array-bounds)
 endif()
+# PFH, PFHRGB, FPFH at the joints, PCL's estimators beside ours (pcl_features found here only).
+if(TARGET reid::pcl)
+  set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
+  find_package(PCL 1.13 QUIET COMPONENTS common kdtree search features)
+  unset(CMAKE_DISABLE_FIND_PACKAGE_VTK)
+  reid_benchmark(bench_pfh SOURCES bench_pfh.cpp LIBS reid::pcl pcl_kdtree pcl_search pcl_features)
+endif()

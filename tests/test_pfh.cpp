@@ -218,7 +218,17 @@ Compared compare(const std::vector<float>& a, const std::vector<float>& b, doubl
 const std::vector<Cloud>& people_with_normals() {
   static const std::vector<Cloud> people = [] {
     std::vector<Cloud> out;
-    for (const auto& p : reid::test::five_people_segmented(five_people_pcd())) out.push_back(with_normals(p));
+    // Every k-th point, about 10,000 per person as in bench_pfh (PCL's estimators take seconds on the
+    // 40,000-point originals), then the normals.
+    for (const auto& p : reid::test::five_people_segmented(five_people_pcd())) {
+      const std::size_t step = std::max<std::size_t>(1, p.size() / 10000);
+      Cloud sub;
+      for (std::size_t i = 0; i < p.size(); i += step) {
+        sub.points.push_back(p.points[i]);
+        sub.colours.push_back(p.colours[i]);
+      }
+      out.push_back(with_normals(sub));
+    }
     return out;
   }();
   return people;
@@ -226,10 +236,11 @@ const std::vector<Cloud>& people_with_normals() {
 
 // ---------------------------------------------------------------- equality with PCL
 
-// Tolerance: PCL adds the increment 100 / (pairs) once per pair in float, we count pairs and scale
-// once; the repeated float additions drift by up to ~1e-5 relative over the ~10^4..10^5 additions
-// of a bin. A single pair in another bin would change a bin by the whole increment (1e-3..1e-2 of
-// the largest bin), which these bounds catch.
+// Tolerance 1e-5 relative (+1e-6): PFH and PFHRGB reproduce PCL's bins to the bit (same pair
+// features, same binning, PCL's float sum of the increments); FPFH adds the weighted SPFHs in the
+// neighbours' order, which PCL's sorted search and ours give alike except among equal distances, so
+// its values agree to a few float ulps (measured: 2e-7 relative). One pair in another bin would
+// change a bin by a whole increment (1e-4..1e-2 of it), far outside the bound.
 TEST(PfhVsPcl, PfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
   REID_REQUIRE_DATA(five_people_pcd());
   const auto& people = people_with_normals();
@@ -241,7 +252,7 @@ TEST(PfhVsPcl, PfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
     const auto a = ours(reid::Pfh{}, person, pts, described);
     const auto b = reid::pcl::PfhReference(person).pfh(pts, 0.10f);
     for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
-    const Compared c = compare(a, b, 1e-4, 1e-5);
+    const Compared c = compare(a, b, 1e-5, 1e-6);
     EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
   }
 }
@@ -256,7 +267,7 @@ TEST(PfhVsPcl, PfhRgbEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
     const auto a = ours(reid::PfhRgb{}, person, pts, described);
     const auto b = reid::pcl::PfhReference(person).pfhrgb(pts, 0.10f);
     for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
-    const Compared c = compare(a, b, 1e-4, 1e-5);
+    const Compared c = compare(a, b, 1e-5, 1e-6);
     EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
   }
 }
@@ -271,9 +282,225 @@ TEST(PfhVsPcl, FpfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
     const auto a = ours(reid::Fpfh{}, person, pts, described);
     const auto b = reid::pcl::PfhReference(person).fpfh(pts, 0.10f);
     for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
-    const Compared c = compare(a, b, 1e-4, 1e-5);
+    const Compared c = compare(a, b, 1e-5, 1e-6);
     EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
   }
 }
+
+// ---------------------------------------------------------------- the real-data claim
+
+template <class D>
+void same_place_is_closer(const D& d) {
+  const auto& people = people_with_normals();
+  ASSERT_EQ(people.size(), 5u);
+  // Per person: A at 1.3 m (chest) nearest to the vertical axis, B the cloud point nearest to 2.5 cm
+  // beside it (the same body place).
+  std::vector<std::vector<float>> at_a, at_b;
+  for (const auto& person : people) {
+    V3 mean = V3::Zero();
+    for (const auto& p : person.points) mean += p;
+    mean /= static_cast<float>(person.size());
+    V3 a = V3::Zero();
+    float best = 1e9f;
+    for (const auto& p : person.points)
+      if (std::abs(reid::test::five_people_height(p) - 1.3f) < 0.02f) {
+        const float off = std::hypot(p.x() - mean.x(), p.z() - mean.z());
+        if (off < best) best = off, a = p;
+      }
+    const V3 target = a + V3(0.025f, 0.f, 0.f);
+    V3 b = a;
+    best = 1e9f;
+    for (const auto& p : person.points)
+      if ((p - target).norm() < best) best = (p - target).norm(), b = p;
+    std::vector<std::uint8_t> described;
+    const auto rows = ours(d, person, {a, b}, described);
+    ASSERT_TRUE(described[0] && described[1]);
+    for (const float v : rows) ASSERT_TRUE(std::isfinite(v));
+    at_a.emplace_back(rows.begin(), rows.begin() + D::dims);
+    at_b.emplace_back(rows.begin() + D::dims, rows.end());
+  }
+  auto dist = [](const std::vector<float>& x, const std::vector<float>& y) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) s += (x[i] - y[i]) * static_cast<double>(x[i] - y[i]);
+    return std::sqrt(s);
+  };
+  double same = 0.0, other = 0.0;
+  int n_other = 0;
+  for (std::size_t i = 0; i < at_a.size(); ++i)
+    for (std::size_t j = 0; j < at_b.size(); ++j) {
+      if (i == j) {
+        same += dist(at_a[i], at_b[j]);
+      } else {
+        other += dist(at_a[i], at_b[j]);
+        ++n_other;
+      }
+    }
+  same /= static_cast<double>(at_a.size());
+  other /= n_other;
+  EXPECT_LT(same, other) << "mean distance, same person and place " << same << ", other people " << other;
+}
+
+TEST(PfhRealData, PfhIsFiniteOnBodiesAndOnePersonsNearbyPointsAreCloserThanOtherPeoples) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  same_place_is_closer(reid::Pfh{});
+}
+TEST(PfhRealData, PfhRgbIsFiniteOnBodiesAndOnePersonsNearbyPointsAreCloserThanOtherPeoples) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  same_place_is_closer(reid::PfhRgb{});
+}
+TEST(PfhRealData, FpfhIsFiniteOnBodiesAndOnePersonsNearbyPointsAreCloserThanOtherPeoples) {
+  REID_REQUIRE_DATA(five_people_pcd());
+  same_place_is_closer(reid::Fpfh{});
+}
+
+// ---------------------------------------------------------------- bad input
+
+// A cap of a sphere (radius 0.15 m, centre 1 m in front of the sensor), 3 mm noise-free grid,
+// outward normals.
+Cloud sphere_cap() {
+  Cloud c;
+  const V3 centre(0.f, 0.f, 1.f);
+  for (int i = -30; i <= 30; ++i)
+    for (int j = -30; j <= 30; ++j) {
+      const float x = 0.004f * static_cast<float>(i), y = 0.004f * static_cast<float>(j);
+      const float r2 = 0.15f * 0.15f - x * x - y * y;
+      if (r2 <= 0.f) continue;
+      const V3 p = centre + V3(x, y, -std::sqrt(r2));
+      c.points.push_back(p);
+      c.normals.push_back((p - centre).normalized());
+      c.colours.emplace_back(static_cast<std::uint8_t>(100 + i), static_cast<std::uint8_t>(100 + j), 40);
+    }
+  return c;
+}
+
+TEST(PfhBadInput, AnEmptyCloudOrAnUnpreparedFrameDescribesNoJoint) {
+  const std::vector<reid::Keypoint> kps(3);
+  std::vector<float> rows(3 * 250);
+  std::vector<std::uint8_t> described(3, 1);
+  FrameCloud empty;
+  empty.adopt(Cloud{});
+  EXPECT_EQ(empty.prepare(), Status::kEmptyCloud);
+  reid::Pfh{}.compute(empty, kps, rows.data(), described.data());
+  EXPECT_EQ(std::count(described.begin(), described.end(), 0), 3);
+  described.assign(3, 1);
+  reid::Fpfh{}.compute(empty, kps, rows.data(), described.data());
+  EXPECT_EQ(std::count(described.begin(), described.end(), 0), 3);
+  FrameCloud unprepared;
+  unprepared.adopt(sphere_cap());
+  described.assign(3, 1);
+  reid::PfhRgb{}.compute(unprepared, kps, rows.data(), described.data());
+  EXPECT_EQ(std::count(described.begin(), described.end(), 0), 3) << "compute before prepare(): nothing";
+}
+
+TEST(PfhBadInput, NaNJointsAndJointsWithTooFewNeighboursAreNotDescribedTheOthersAre) {
+  const Cloud c = sphere_cap();
+  const std::vector<V3> pts = {V3::Constant(kNaN), V3(0.f, 0.f, 0.85f), V3(5.f, 5.f, 5.f), V3(0.1f, 0.f, 0.92f)};
+  std::vector<std::uint8_t> described;
+  for (int which = 0; which < 3; ++which) {
+    const auto rows = which == 0   ? ours(reid::Pfh{}, c, pts, described)
+                      : which == 1 ? ours(reid::PfhRgb{}, c, pts, described)
+                                   : ours(reid::Fpfh{}, c, pts, described);
+    EXPECT_EQ(described, (std::vector<std::uint8_t>{0, 1, 0, 1})) << which;
+  }
+  reid::Pfh few;
+  few.setting.min_neighbours = 100000;
+  (void)ours(few, c, pts, described);
+  EXPECT_EQ(std::count(described.begin(), described.end(), 0), 4) << "min_neighbours not reached";
+}
+
+TEST(PfhBadInput, NaNPointsInTheCloudChangeNothing) {
+  const Cloud c = sphere_cap();
+  Cloud holes;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    holes.points.push_back(c.points[i]);
+    holes.normals.push_back(c.normals[i]);
+    holes.colours.push_back(c.colours[i]);
+    if (i % 3 == 0) {  // an organised cloud's invalid pixels
+      holes.points.push_back(V3::Constant(kNaN));
+      holes.normals.push_back(V3::Constant(kNaN));
+      holes.colours.emplace_back(0, 0, 0);
+    }
+  }
+  const std::vector<V3> pts = {V3(0.f, 0.f, 0.85f), V3(0.05f, 0.03f, 0.86f)};
+  std::vector<std::uint8_t> d1, d2;
+  EXPECT_EQ(ours(reid::Pfh{}, c, pts, d1), ours(reid::Pfh{}, holes, pts, d2));
+  EXPECT_EQ(ours(reid::PfhRgb{}, c, pts, d1), ours(reid::PfhRgb{}, holes, pts, d2));
+  EXPECT_EQ(ours(reid::Fpfh{}, c, pts, d1), ours(reid::Fpfh{}, holes, pts, d2));
+  EXPECT_EQ(d2, (std::vector<std::uint8_t>{1, 1}));
+}
+
+TEST(PfhBadInput, PairsWithANaNNormalAreSkippedButCountInTheIncrement) {
+  Cloud c = sphere_cap();
+  for (auto& n : c.normals) n = V3::Constant(kNaN);
+  std::vector<std::uint8_t> described;
+  const auto rows = ours(reid::Pfh{}, c, {V3(0.f, 0.f, 0.85f)}, described);
+  EXPECT_EQ(described[0], 1);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), 0.f), reid::Pfh::dims) << "no pair binned: a histogram of zeros";
+  const auto f = ours(reid::Fpfh{}, c, {V3(0.f, 0.f, 0.85f)}, described);
+  EXPECT_EQ(std::count(f.begin(), f.end(), 0.f), reid::Fpfh::dims);
+}
+
+TEST(PfhBadInput, ZeroNormalsAndTiesGiveWhatPclGives) {
+  Cloud c = sphere_cap();
+  for (std::size_t i = 0; i < c.size(); i += 7) c.normals[i] = V3::Zero();
+  // A flat patch: every pair's two angles tie (both normals perpendicular to the line).
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      c.points.emplace_back(0.3f + 0.004f * static_cast<float>(i), 0.004f * static_cast<float>(j), 0.9f);
+      c.normals.emplace_back(0.f, 0.f, -1.f);
+      c.colours.emplace_back(10, 200, 30);
+    }
+  const std::vector<V3> pts = {V3(0.f, 0.f, 0.85f), V3(0.04f, 0.02f, 0.86f), V3(0.34f, 0.04f, 0.9f)};
+  const reid::pcl::PfhReference ref(c);
+  std::vector<std::uint8_t> described;
+  Compared k = compare(ours(reid::Pfh{}, c, pts, described), ref.pfh(pts, 0.10f), 1e-5, 1e-6);
+  EXPECT_EQ(k.bad, 0) << "PFH max abs " << k.max_abs;
+  k = compare(ours(reid::PfhRgb{}, c, pts, described), ref.pfhrgb(pts, 0.10f), 1e-5, 1e-6);
+  EXPECT_EQ(k.bad, 0) << "PFHRGB max abs " << k.max_abs;
+  k = compare(ours(reid::Fpfh{}, c, pts, described), ref.fpfh(pts, 0.10f), 1e-5, 1e-6);
+  EXPECT_EQ(k.bad, 0) << "FPFH max abs " << k.max_abs;
+}
+
+TEST(PfhBadInput, PfhRgbOnACloudWithoutColoursDescribesNoJoint) {
+  Cloud c = sphere_cap();
+  c.colours.clear();
+  std::vector<std::uint8_t> described;
+  (void)ours(reid::PfhRgb{}, c, {V3(0.f, 0.f, 0.85f)}, described);
+  EXPECT_EQ(described[0], 0);
+}
+
+// ---------------------------------------------------------------- inside SpsPipeline
+
+const reid::synth::Generator& demo() {
+  static const reid::synth::Generator g([] {
+    reid::synth::Setting s;
+    s.identities = 2;
+    s.frames = 2;
+    return s;
+  }());
+  return g;
+}
+
+template <class D>
+void describes_a_demo_frame() {
+  const auto d = demo().frame(1, reid::synth::SequenceKind::kGallery, 1);
+  reid::Frame<reid::KinectV1> f;
+  f.colour = d.rgb.view();
+  f.depth = reid::DepthView(d.depth);
+  f.mask = d.mask.view();
+  f.skeleton = &d.skeleton;
+  f.camera = d.camera;
+  reid::SpsPipeline<reid::SkeletonJoints<reid::KinectV1>, D, reid::Euclidean, reid::AllJoints> p;
+  const auto ex = p.extract(f);
+  ASSERT_EQ(ex.status, Status::kOk);
+  EXPECT_GE(ex.signature.joints(), 8);
+  for (int j = 0; j < ex.signature.joints(); ++j)
+    for (int k = 0; k < D::dims; ++k) ASSERT_TRUE(std::isfinite(ex.signature.row(j)[k]));
+  EXPECT_LT(ex.cloud.normals_computed(), ex.cloud.cloud().size()) << "normals for the joints' neighbourhoods only";
+}
+
+TEST(PfhPipeline, PfhDescribesTheJointsOfADemoFrame) { describes_a_demo_frame<reid::Pfh>(); }
+TEST(PfhPipeline, PfhRgbDescribesTheJointsOfADemoFrame) { describes_a_demo_frame<reid::PfhRgb>(); }
+TEST(PfhPipeline, FpfhDescribesTheJointsOfADemoFrame) { describes_a_demo_frame<reid::Fpfh>(); }
 
 }  // namespace

@@ -66,13 +66,12 @@ struct Fpfh {
     if (frame.status() != Status::kOk || !(setting.radius > 0.f)) return;
     Scratch s;
     s.row_of.assign(frame.cloud().size(), -1);
-    s.batch_of.assign(frame.cloud().size(), -1);
     for (std::size_t k = 0; k < kps.size(); ++k) {
       const Eigen::Vector3f& at = kps[k].point;
       if (!at.allFinite()) continue;
       frame.tree().radius(at, setting.radius, s.joint_nb);
       if (s.joint_nb.size() < static_cast<std::size_t>(std::max(1, setting.min_neighbours))) continue;
-      spfh_for(frame, at, static_cast<int>(k), s);
+      spfh_for(frame, at, s);
       weight(s, rows + k * dims);
       described[k] = 1;
     }
@@ -82,7 +81,6 @@ struct Fpfh {
   struct Scratch {
     std::vector<search::Neighbour> joint_nb, ball;
     std::vector<std::int32_t> row_of;    // cloud index -> SPFH row, -1: none yet
-    std::vector<std::int32_t> batch_of;  // cloud index -> joint whose batch computed its SPFH
     std::vector<std::uint8_t> pending;   // per ball entry: needs its SPFH in this batch, not yet done
     std::vector<std::uint32_t> counts;   // kBins * 3 per row
     std::vector<float> incr;             // per row: 100 / (n_q - 1)
@@ -93,14 +91,16 @@ struct Fpfh {
     std::vector<std::uint8_t> has_n;     // sorted ball entry's normal: 0 not yet asked, 1 finite, 2 none
     std::vector<std::pair<std::uint32_t, std::uint32_t>> idx_pos;  // (cloud index, sorted position)
     std::vector<std::uint32_t> todo;     // sorted positions of this batch's pending points
+    detail::PairSoA soa;                 // sorted ball entries (normals once known, else 0)
     detail::PairSoA pair;                // q (first) and the points it pairs with
-    std::vector<std::uint32_t> cand;     // their sorted positions
+    std::vector<std::uint32_t> cand;     // their sorted positions (from 1)
+    std::vector<std::uint8_t> done;      // sorted ball entry got its SPFH in this batch
     std::vector<std::int32_t> b1, b2, b3;
     std::vector<std::uint8_t> out;
   };
 
   // SPFH of every neighbour of the joint that has none yet (s.joint_nb), from the joint's 2R ball.
-  void spfh_for(FrameCloud& frame, const Eigen::Vector3f& at, int batch, Scratch& s) const {
+  void spfh_for(FrameCloud& frame, const Eigen::Vector3f& at, Scratch& s) const {
     const float R = setting.radius, R2 = R * R;
     // Every point within R of a point within R of the joint lies within 2R of it (a hair more for
     // rounding), so the ball holds each needed neighbourhood whole.
@@ -119,13 +119,21 @@ struct Fpfh {
     s.has_n.assign(nb, 0);
     s.pending.assign(nb, 0);
     s.idx_pos.resize(nb);
+    s.soa.clear();
     for (std::size_t o = 0; o < nb; ++o) {
       const std::uint32_t i = s.ball[s.order[o]].index;
       s.idx[o] = i;
       s.xs[o] = cl.points[i].x();
       s.p[o] = detail::to4(cl.points[i]);
+      s.soa.push(s.p[o], Eigen::Vector4f::Zero());  // normals filled in by normal_of
       s.idx_pos[o] = {i, static_cast<std::uint32_t>(o)};
     }
+    s.done.assign(nb, 0);
+    s.b1.resize(nb + 1);
+    s.b2.resize(nb + 1);
+    s.b3.resize(nb + 1);
+    s.out.resize(nb + 1);
+    s.cand.resize(nb + 1);
     std::sort(s.idx_pos.begin(), s.idx_pos.end());
     // The joint's neighbours without an SPFH: pending in this batch, each with a new row.
     s.todo.clear();
@@ -145,47 +153,53 @@ struct Fpfh {
         const Eigen::Vector3f& nr = frame.ensure_normal(s.idx[o]);
         s.has_n[o] = nr.allFinite() ? 1 : 2;
         s.n[o] = detail::to4(nr);
+        s.soa.nx[o] = nr.x();
+        s.soa.ny[o] = nr.y();
+        s.soa.nz[o] = nr.z();
       }
       return s.has_n[o] == 1;
     };
     for (const std::uint32_t o : s.todo) {
       const std::uint32_t qi = s.idx[o];
       s.pending[o] = 0;
-      s.batch_of[qi] = batch;
+      s.done[o] = 1;
       const auto row = static_cast<std::size_t>(s.row_of[qi]);
       const bool q_ok = normal_of(o);
-      const Eigen::Vector3f& q3 = cl.points[qi];
       const float qx = s.xs[o];
       const auto lo = static_cast<std::size_t>(std::lower_bound(s.xs.begin(), s.xs.end(), qx - R) - s.xs.begin());
-      std::size_t n_q = 0;
-      // The pairs q needs: every other point within R, except those done this batch (they added
-      // their pair to q already) and those without a normal (skipped, but counted in n_q).
-      s.pair.clear();
-      s.cand.clear();
-      s.pair.push(s.p[o], s.n[o]);
-      for (std::size_t r = lo; r < nb && s.xs[r] <= qx + R; ++r) {
-        if ((cl.points[s.idx[r]] - q3).squaredNorm() > R2) continue;
+      const auto hi = static_cast<std::size_t>(std::upper_bound(s.xs.begin(), s.xs.end(), qx + R) - s.xs.begin());
+      // The window's points within R of q (n_q counts them all, q included); the pairs q needs,
+      // gathered: every other one with a normal, except those done this batch (they added their
+      // pair to q already). Distances as the kd-tree computes them ((dx^2 + dy^2) + dz^2).
+      std::size_t n_q = 0, m = 1;
+      s.pair.resize(hi - lo + 1);
+      s.pair.set(0, s.soa, o);
+      const float* px = s.soa.px.data();
+      const float* py = s.soa.py.data();
+      const float* pz = s.soa.pz.data();
+      const float qxx = px[o], qyy = py[o], qzz = pz[o];
+      for (std::size_t r = lo; r < hi; ++r) {
+        const float dx = px[r] - qxx, dy = py[r] - qyy, dz = pz[r] - qzz;
+        if ((dx * dx + dy * dy) + dz * dz > R2) continue;
         ++n_q;
-        if (r == o) continue;
-        if (s.pending[r] == 0 && s.batch_of[s.idx[r]] == batch) continue;
-        if (!q_ok || !normal_of(r)) continue;
-        s.pair.push(s.p[r], s.n[r]);
-        s.cand.push_back(static_cast<std::uint32_t>(r));
+        if (!q_ok || r == o || s.done[r] != 0 || !normal_of(r)) continue;
+        s.pair.set(m, s.soa, r);
+        s.cand[m++] = static_cast<std::uint32_t>(r);
       }
-      const std::size_t m = s.pair.size();
-      s.b1.resize(m);
-      s.b2.resize(m);
-      s.b3.resize(m);
-      s.out.resize(m);
+      if (!q_ok) {
+        s.incr[row] = n_q > 1 ? 100.0f / static_cast<float>(n_q - 1) : 0.f;
+        continue;
+      }
       detail::pair_bins_span<true>(s.pair, 0, 1, m, kBins, s.b1.data(), s.b2.data(), s.b3.data(), s.out.data());
       for (std::size_t c = 1; c < m; ++c) {
-        const std::uint32_t r = s.cand[c - 1];
         if (s.out[c] == 0) continue;
+        const std::uint32_t r = s.cand[c];
+        const bool r_pending = s.pending[r] != 0;
         int b[3] = {s.b1[c], s.b2[c], s.b3[c]};
         bool tie = false;
         const bool ok = s.out[c] == 1 || detail::pair_bins(s.p[o], s.n[o], s.p[r], s.n[r], kBins, b, tie);
         if (ok) add(s, row, b);
-        if (s.pending[r] == 0) continue;
+        if (!r_pending) continue;
         // (q, r) and (r, q) have the same feature unless the source was a tie (then ask again).
         const auto rrow = static_cast<std::size_t>(s.row_of[s.idx[r]]);
         if (!tie) {

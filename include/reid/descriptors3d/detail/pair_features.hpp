@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 // The output arrays of pair_bins_span never alias its inputs: say so, so the loop vectorises.
@@ -257,10 +258,18 @@ inline bool rgb_pair_bins(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, 
   float s = x;
   std::uint64_t left = n - 1u;
   while (left > 0) {
-    int e = 0;
-    (void)std::frexp(s, &e);                    // s in [2^(e-1), 2^e)
-    const double top = std::ldexp(1.0, e);      // s < top
-    const double u = std::ldexp(1.0, e - 24);   // float spacing in s's binade
+    // s's binade [2^k, 2^(k+1)) from its exponent bits (s is a normal positive float here).
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &s, sizeof bits);
+    const int k = static_cast<int>((bits >> 23) & 0xFFu) - 127;
+    if (k < -60 || k > 60) {  // far outside any histogram's range: plain steps
+      s += x;
+      --left;
+      continue;
+    }
+    const double top = k >= -1 ? static_cast<double>(std::uint64_t{1} << (k + 1))
+                               : 1.0 / static_cast<double>(std::uint64_t{1} << (-k - 1));
+    const double u = top / 16777216.0;          // float spacing in s's binade: 2^(k - 23)
     const float t = s + x;
     const double delta = static_cast<double>(t) - static_cast<double>(s);
     if (delta == 0.0) return s;                 // x is below half a spacing: the sum stalls
@@ -293,6 +302,15 @@ struct PairSoA {
     nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
   }
   [[nodiscard]] std::size_t size() const noexcept { return px.size(); }
+  /// Sizes every array to n (values kept where they were).
+  void resize(std::size_t n) {
+    px.resize(n), py.resize(n), pz.resize(n), nx.resize(n), ny.resize(n), nz.resize(n);
+  }
+  /// Entry k := entry i of `from` (k < size()).
+  void set(std::size_t k, const PairSoA& from, std::size_t i) noexcept {
+    px[k] = from.px[i], py[k] = from.py[i], pz[k] = from.pz[i];
+    nx[k] = from.nx[i], ny[k] = from.ny[i], nz[k] = from.nz[i];
+  }
 };
 
 /// Outcome of one pair in pair_bins_span: no feature (PCL skips the pair), bins set, or near a tie or a
