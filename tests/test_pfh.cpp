@@ -236,11 +236,12 @@ const std::vector<Cloud>& people_with_normals() {
 
 // ---------------------------------------------------------------- equality with PCL
 
-// Tolerance 1e-5 relative (+1e-6): PFH and PFHRGB reproduce PCL's bins to the bit (same pair
-// features, same binning, PCL's float sum of the increments); FPFH adds the weighted SPFHs in the
-// neighbours' order, which PCL's sorted search and ours give alike except among equal distances, so
-// its values agree to a few float ulps (measured: 2e-7 relative). One pair in another bin would
-// change a bin by a whole increment (1e-4..1e-2 of it), far outside the bound.
+// Tolerance: PFH and PFHRGB 1e-5 relative (+1e-6): they reproduce PCL's bins to the bit (same pair
+// features, same binning, PCL's float sum of the increments; measured difference 0). FPFH 1e-4
+// relative: it adds ~500 weighted SPFHs in float in the neighbours' distance order, and FLANN's and
+// our squared distances may differ in the last bit, which reorders near-equal neighbours (measured
+// up to 2.2e-5). One pair in another bin changes a PFH bin by a whole increment, an FPFH bin by
+// about 4e-4 of the histogram, outside both bounds.
 TEST(PfhVsPcl, PfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
   REID_REQUIRE_DATA(five_people_pcd());
   const auto& people = people_with_normals();
@@ -282,7 +283,7 @@ TEST(PfhVsPcl, FpfhEqualsPclsEstimatorOnFiveRealPeopleAt15BodyPoints) {
     const auto a = ours(reid::Fpfh{}, person, pts, described);
     const auto b = reid::pcl::PfhReference(person).fpfh(pts, 0.10f);
     for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_TRUE(described[i]) << i;
-    const Compared c = compare(a, b, 1e-5, 1e-6);
+    const Compared c = compare(a, b, 1e-4, 1e-6);
     EXPECT_EQ(c.bad, 0) << "max abs " << c.max_abs << " max rel " << c.max_rel;
   }
 }

@@ -19,7 +19,7 @@
 // then a sweep along x), and the pair feature of two points that both need an SPFH computed once and
 // added to both (it does not depend on the order of the pair; detail/pair_features.hpp).
 //
-// Differences from PCL: as Pfh (pfh.hpp): pairs with a non-finite normal are skipped (still counted in
+// Pairs without a feature are binned as zeros, as PCL 1.13 does (pfh.hpp). Differences from PCL: as Pfh: pairs with a non-finite normal are skipped (still counted in
 // n_q); a joint with fewer than `min_neighbours` points within R, or a NaN joint, is not described.
 // SPFH bins are PCL's float sums of their increments (detail::repeated_sum); the weighted sum runs in
 // the joint's neighbour order (nearest first, as PCL's sorted search), so values agree with PCL to
@@ -192,21 +192,20 @@ struct Fpfh {
       }
       detail::pair_bins_span<true>(s.pair, 0, 1, m, kBins, s.b1.data(), s.b2.data(), s.b3.data(), s.out.data());
       for (std::size_t c = 1; c < m; ++c) {
-        if (s.out[c] == 0) continue;
         const std::uint32_t r = s.cand[c];
         const bool r_pending = s.pending[r] != 0;
         int b[3] = {s.b1[c], s.b2[c], s.b3[c]};
         bool tie = false;
-        const bool ok = s.out[c] == 1 || detail::pair_bins(s.p[o], s.n[o], s.p[r], s.n[r], kBins, b, tie);
-        if (ok) add(s, row, b);
+        const bool ok = s.out[c] == 1 ||
+                         (s.out[c] == 2 && detail::pair_bins(s.p[o], s.n[o], s.p[r], s.n[r], kBins, b, tie));
+        if (!ok) b[0] = b[1] = b[2] = detail::zero_bin(kBins);  // PCL bins a pair without a feature as zeros
+        add(s, row, b);
         if (!r_pending) continue;
         // (q, r) and (r, q) have the same feature unless the source was a tie (then ask again).
         const auto rrow = static_cast<std::size_t>(s.row_of[s.idx[r]]);
-        if (!tie) {
-          if (ok) add(s, rrow, b);
-        } else if (detail::pair_bins(s.p[r], s.n[r], s.p[o], s.n[o], kBins, b, tie)) {
-          add(s, rrow, b);
-        }
+        if (tie && !detail::pair_bins(s.p[r], s.n[r], s.p[o], s.n[o], kBins, b, tie))
+          b[0] = b[1] = b[2] = detail::zero_bin(kBins);
+        add(s, rrow, b);
       }
       s.incr[row] = n_q > 1 ? 100.0f / static_cast<float>(n_q - 1) : 0.f;
     }

@@ -14,6 +14,10 @@
 //           unswapped angle features (values 0..124) and to 125 + r + 5 g + 25 b of its colour
 //           ratios (so each half sums to 200, as in PCL).
 //
+// A pair without a feature (coincident points, the line along the source normal, a zero source
+// normal) is binned as PCL 1.13 bins it: f1 = f2 = f3 = 0 (its estimators ignore the false of
+// pcl::computePairFeatures), and in PFHRGB with the colour ratios of the last pair that had a feature
+// in the same compute() call, as PCL's stale tuple holds them.
 // Differences from PCL, all on input PCL handles by accident:
 //   - a pair with a non-finite normal is skipped here (PCL bins NaN features by converting NaN to int,
 //     undefined behaviour; x86 lands them in bin 0), but still counts in the increment's n as in PCL;
@@ -120,8 +124,8 @@ struct Pfh {
         for (std::size_t j = 0; j < i; ++j) {
           int b[3] = {h.b1[j], h.b2[j], h.b3[j]};
           bool tie = false;
-          if (h.out[j] == 0) continue;
-          if (h.out[j] == 2 && !detail::pair_bins(h.p4(i), h.n4(i), h.p4(j), h.n4(j), S, b, tie)) continue;
+          if (h.out[j] == 0 || (h.out[j] == 2 && !detail::pair_bins(h.p4(i), h.n4(i), h.p4(j), h.n4(j), S, b, tie)))
+            b[0] = b[1] = b[2] = detail::zero_bin(S);  // PCL bins a pair without a feature as zeros
           ++count[static_cast<std::size_t>(b[0] + S * (b[1] + S * b[2]))];
         }
       }
@@ -152,6 +156,7 @@ struct PfhRgb {
     std::vector<search::Neighbour> nb;
     detail::PfhNeighbourhood h;
     std::array<std::uint32_t, dims> count{};
+    int last[3] = {detail::cos_bin_rgb(0.f, S), detail::cos_bin_rgb(0.f, S), detail::cos_bin_rgb(0.f, S)};
     for (std::size_t k = 0; k < kps.size(); ++k) {
       if (!h.gather(frame, kps[k].point, setting, true, nb)) continue;
       count.fill(0);
@@ -160,13 +165,22 @@ struct PfhRgb {
         detail::pair_bins_span<false>(h.a, i, 0, m, S, h.b1.data(), h.b2.data(), h.b3.data(), h.out.data());
         const auto& ci = h.c[i];
         for (std::size_t j = 0; j < m; ++j) {
-          if (j == i || h.out[j] == 0) continue;
+          if (j == i) continue;
           int b[6] = {h.b1[j], h.b2[j], h.b3[j], 0, 0, 0};
+          bool ok = h.out[j] == 1;
           if (h.out[j] == 2) {
-            if (!detail::rgb_pair_bins(h.p4(i), h.n4(i), h.c3(i), h.p4(j), h.n4(j), h.c3(j), S, b)) continue;
-          } else {
+            ok = detail::rgb_pair_bins(h.p4(i), h.n4(i), h.c3(i), h.p4(j), h.n4(j), h.c3(j), S, b);
+          } else if (ok) {
             const auto& cj = h.c[j];
             for (int ch = 0; ch < 3; ++ch) b[3 + ch] = detail::colour_ratio_bin5(ci[ch], cj[ch]);
+          }
+          if (ok) {
+            std::copy(b + 3, b + 6, last);
+          } else {
+            // PCL bins zeros and the colour ratios its tuple still holds from the last pair with a
+            // feature (in this compute call; zeros at its start).
+            b[0] = b[1] = b[2] = detail::zero_bin(S);
+            std::copy(last, last + 3, b + 3);
           }
           ++count[static_cast<std::size_t>(b[0] + S * (b[1] + S * b[2]))];
           ++count[static_cast<std::size_t>(kHalf + b[3] + S * (b[4] + S * b[5]))];

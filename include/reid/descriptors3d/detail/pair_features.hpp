@@ -10,11 +10,13 @@
 //   acos|n1.d|/f4 > acos|n2.d|/f4 swaps the two, so the feature of an unordered pair does not depend on
 //   the order); u = n_source, v = d x u / |d x u|, w = u x v;
 //   f1 = atan2(w.n_target, u.n_target) in [-pi, pi], f2 = v.n_target, f3 = u.d / f4 in [-1, 1].
-// A pair at the same position, or with d parallel to u, has no feature (PCL returns false; the
-// estimators skip it). The RGB variant (PFHRGB) never swaps and adds three colour ratios
+// A pair at the same position, or with d parallel to u, has no feature: pcl::computePairFeatures
+// returns false with zeros, and PCL 1.13's estimators ignore the false (their wrappers return true),
+// binning f1 = f2 = f3 = 0 (PFHRGB: with the colour ratios of the previous pair that had a feature). The RGB variant (PFHRGB) never swaps and adds three colour ratios
 // f5..f7 = c1/c2 per channel (1 when c2 is 0), mapped into [-1, 1] by r > 1 -> -1/r.
 //
-// Arithmetic: Eigen::Vector4f with w = 0, the same expression order as PCL, so the features agree
+// Arithmetic: Eigen::Vector4f with w = 0, the same expression order as PCL (a dot product is
+// (x0 y0 + x2 y2) + (x1 y1 + 0) with SSE, signed zeros included), so the features agree
 // with PCL's to the last bit in our builds (same Eigen, SSE2); the bin of a feature is PCL's double
 // expression (floor of nbins * ((f + pi) / 2pi) etc.). The fast path `pair_bins` replaces PCL's two
 // acos by the equivalent comparison of |cos| (acos is decreasing) and atan2 by a polynomial, falling
@@ -130,6 +132,11 @@ inline bool rgb_pair_features(const Eigen::Vector4f& p1, const Eigen::Vector4f& 
   }
   return true;
 }
+
+/// The bin PCL's estimators give a pair without a feature: their computePairFeatures wrappers return
+/// true whatever pcl::computePairFeatures says, so such a pair (coincident points, the line along the
+/// source normal, a zero normal at the source) is binned with f1 = f2 = f3 = 0: the middle bin of each.
+[[nodiscard]] inline int zero_bin(int nbins) noexcept { return nbins / 2; }
 
 /// Clamps a bin index into [0, nbins) as PCL's estimators do.
 [[nodiscard]] inline int clamp_bin(int b, int nbins) noexcept { return std::min(nbins - 1, std::max(0, b)); }
@@ -313,7 +320,8 @@ struct PairSoA {
   }
 };
 
-/// Outcome of one pair in pair_bins_span: no feature (PCL skips the pair), bins set, or near a tie or a
+/// Outcome of one pair in pair_bins_span: no feature (pcl::computePairFeatures returns false; PCL's
+/// estimators ignore that and bin the zeros it leaves, see zero_bins), bins set, or near a tie or a
 /// bin edge, where the caller asks the exact path (pair_bins / rgb_pair_bins).
 enum class PairOutcome : std::uint8_t { kSkip = 0, kBinned = 1, kExact = 2 };
 
@@ -339,7 +347,9 @@ inline std::size_t pair_bins_packets(const PairSoA& a, std::size_t i, std::size_
   const P lo_e = ei::pset1<P>(1e-4f), hi_e = ei::pset1<P>(1.f - 1e-4f), tie_e = ei::pset1<P>(1e-6f);
   const PI top = ei::pset1<PI>(nbins - 1), izero = ei::pset1<PI>(0);
   auto mad = [](const P& x0, const P& y0, const P& x2, const P& y2, const P& x1, const P& y1) {
-    return ei::padd(ei::padd(ei::pmul(x0, y0), ei::pmul(x2, y2)), ei::pmul(x1, y1));  // (x0y0 + x2y2) + x1y1
+    // Eigen's Vector4f dot as PCL runs it: (x0y0 + x2y2) + (x1y1 + 0), the w lane's +0 turning a -0
+    // into +0 (atan2 of signed zeros, with a zero normal, depends on it).
+    return ei::padd(ei::padd(ei::pmul(x0, y0), ei::pmul(x2, y2)), ei::padd(ei::pmul(x1, y1), ei::pset1<P>(0.f)));
   };
   auto cross = [](const P& ax, const P& ay, const P& az, const P& bx, const P& by, const P& bz, P& cx, P& cy, P& cz) {
     cx = ei::psub(ei::pmul(ay, bz), ei::pmul(az, by));
@@ -413,7 +423,7 @@ inline std::size_t pair_bins_packets(const PairSoA& a, std::size_t i, std::size_
     edge = ei::por(edge, ei::por(ei::pcmp_eq(hi, zero), tie));
     // valid: s != 0 and vn != 0 (NaN compares unequal, as in the scalar loop)
     const P invalid = ei::por(ei::pcmp_eq(s, zero), ei::pcmp_eq(vn, zero));
-    const P outcome = ei::pselect(invalid, zero, ei::pselect(edge, ei::pset1<P>(2.f), one));
+    const P outcome = ei::pselect(edge, ei::pset1<P>(2.f), ei::pselect(invalid, zero, one));
     ei::pstoreu(b1 + j, ei::pmin(top, ei::pmax(izero, k1)));
     ei::pstoreu(b2 + j, ei::pmin(top, ei::pmax(izero, k2)));
     ei::pstoreu(b3 + j, ei::pmin(top, ei::pmax(izero, k3)));
@@ -464,14 +474,14 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
 #endif
   for (; j < j1; ++j) {
     const float dx0 = px[j] - pix, dy0 = py[j] - piy, dz0 = pz[j] - piz;
-    const float s = (dx0 * dx0 + dz0 * dz0) + dy0 * dy0;
+    const float s = (dx0 * dx0 + dz0 * dz0) + (dy0 * dy0 + 0.f);
     const float f4 = kernel_sqrt(s);
     const float njx = nx[j], njy = ny[j], njz = nz[j];
-    const float a1 = ((nix * dx0 + niz * dz0) + niy * dy0) / f4;
+    const float a1 = ((nix * dx0 + niz * dz0) + (niy * dy0 + 0.f)) / f4;
     float ux = nix, uy = niy, uz = niz, tx = njx, ty = njy, tz = njz, dx = dx0, dy = dy0, dz = dz0, f3 = a1;
     bool tie = false;
     if constexpr (Swap) {
-      const float a2 = ((njx * dx0 + njz * dz0) + njy * dy0) / f4;
+      const float a2 = ((njx * dx0 + njz * dz0) + (njy * dy0 + 0.f)) / f4;
       const float c1 = kernel_fabs(a1), c2 = kernel_fabs(a2);
       const bool sw = c1 < c2;
       tie = kernel_fabs(c1 - c2) <= 1e-6f;
@@ -488,14 +498,14 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
       f3 = sw ? -a2 : a1;
     }
     float vx = dy * uz - dz * uy, vy = dz * ux - dx * uz, vz = dx * uy - dy * ux;
-    const float vn = kernel_sqrt((vx * vx + vz * vz) + vy * vy);
+    const float vn = kernel_sqrt((vx * vx + vz * vz) + (vy * vy + 0.f));
     vx /= vn;
     vy /= vn;
     vz /= vn;
     const float wx = uy * vz - uz * vy, wy = uz * vx - ux * vz, wz = ux * vy - uy * vx;
-    const float f2 = (vx * tx + vz * tz) + vy * ty;
-    const float y = (wx * tx + wz * tz) + wy * ty;
-    const float x = (ux * tx + uz * tz) + uy * ty;
+    const float f2 = (vx * tx + vz * tz) + (vy * ty + 0.f);
+    const float y = (wx * tx + wz * tz) + (wy * ty + 0.f);
+    const float x = (ux * tx + uz * tz) + (uy * ty + 0.f);
     // fast_atan2 without branches.
     const float ax = kernel_fabs(x), ay = kernel_fabs(y);
     const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
@@ -522,7 +532,7 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
     b1[j] = std::min(nbins - 1, std::max(0, k1));
     b2[j] = std::min(nbins - 1, std::max(0, k2));
     b3[j] = std::min(nbins - 1, std::max(0, k3));
-    out[j] = static_cast<std::uint8_t>(valid * (1 + edge));
+    out[j] = static_cast<std::uint8_t>(edge != 0 ? 2 : valid);
   }
 }
 
