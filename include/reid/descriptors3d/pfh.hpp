@@ -17,7 +17,8 @@
 // A pair without a feature (coincident points, the line along the source normal, a zero source
 // normal) is binned as PCL 1.13 bins it: f1 = f2 = f3 = 0 (its estimators ignore the false of
 // pcl::computePairFeatures), and in PFHRGB with the colour ratios of the last pair that had a feature
-// in the same compute() call, as PCL's stale tuple holds them.
+// in the same compute() call, as PCL's stale tuple holds them (that pair depends on the neighbour
+// order, by distance: among exactly equal distances PCL's FLANN order and ours may differ).
 // Differences from PCL, all on input PCL handles by accident:
 //   - a pair with a non-finite normal is skipped here (PCL bins NaN features by converting NaN to int,
 //     undefined behaviour; x86 lands them in bin 0), but still counts in the increment's n as in PCL;
