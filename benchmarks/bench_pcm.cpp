@@ -164,6 +164,7 @@ void BM_ReidGallery(benchmark::State& state, bool abandon) {
   reid::pcm::PcmGallery g(reid_setting(abandon));
   for (int i = 0; i < n; ++i) (void)g.enrol(i, f.models[static_cast<std::size_t>(i)]);
   reid::IdentityScores out;
+  reid::pcm::PcmGallery::Workspace ws;  // reused, as a caller matching at frame rate does
   int rank1 = 0, agree = 0;
   std::vector<int> winners;
   for (std::size_t k = 0; k < f.probes.size(); ++k) {
@@ -179,7 +180,7 @@ void BM_ReidGallery(benchmark::State& state, bool abandon) {
   }
   std::size_t k = 0;
   for (auto _ : state) {
-    g.match(f.probes[k], out);
+    g.match(f.probes[k], out, ws);
     benchmark::DoNotOptimize(out.scores.data());
     k = (k + 1) % f.probes.size();
   }

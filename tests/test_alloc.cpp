@@ -11,9 +11,11 @@
 #include "reid/joints/joint_policy.hpp"
 #include "reid/keypoints/skeleton_joints.hpp"
 #include "reid/matching/gallery.hpp"
+#include "reid/pcm/pcm_gallery.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "reid/synth/people.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/synthetic_body.hpp"
 
 namespace {
 
@@ -129,6 +131,25 @@ TEST(Allocations, MatchingIntoReusedScoresAndAggregatingAllocateNothing) {
               single.result(result);
             }),
             0u);
+}
+
+TEST(Allocations, PcmGalleryMatchWithAWorkspaceAllocatesNothing) {
+  // Issue 8: PcmGallery::match copied the probe and allocated its voxel grids and ICP's pair list per call.
+  reid::pcm::PcmGallery gallery;
+  for (int id = 0; id < 3; ++id) {
+    const reid::Cloud m = reid::test::synthetic_body(reid::test::random_shape(static_cast<std::uint64_t>(id)), 8000,
+                                                     100 + static_cast<std::uint64_t>(id));
+    ASSERT_EQ(gallery.enrol(id, m), reid::Status::kOk);
+  }
+  const reid::Cloud probe = reid::test::synthetic_body(reid::test::random_shape(1), 6000, 7, true, nullptr, 0.003f);
+  reid::pcm::PcmGallery::Workspace ws;
+  reid::IdentityScores scores;
+  gallery.match(probe, scores, ws);  // warm-up: the buffers grow
+  ASSERT_EQ(scores.status, reid::Status::kOk);
+  const std::vector<float> first = scores.scores;
+  EXPECT_EQ(allocations_of([&] { gallery.match(probe, scores, ws); }), 0u);
+  EXPECT_EQ(scores.best(), std::optional<reid::IdentityId>(1));
+  EXPECT_EQ(scores.scores, first);  // the reused buffers change nothing
 }
 
 }  // namespace

@@ -497,7 +497,7 @@ Cloud probe_of(int i, std::uint64_t seed) {
 TEST(PcmGallery, PicksTheRightIdentityForEveryProbeAndScoresAreEq1) {
   const auto g = make_gallery(8);
   reid::IdentityScores out;
-  std::vector<reid::pcm::PcmMatch> details;
+  std::vector<reid::pcm::ModelMatch> details;
   for (int i = 0; i < 8; ++i) {
     g.match(probe_of(i, 500 + static_cast<std::uint64_t>(i)), Eigen::Isometry3f::Identity(), out, &details);
     EXPECT_EQ(out.status, Status::kOk);
@@ -516,7 +516,7 @@ TEST(PcmGallery, EarlyAbandonmentKeepsTheSameWinnerAndOnlyRaisesLosersScores) {
   s.early_abandonment = true;
   const auto fast = make_gallery(8, s);
   reid::IdentityScores a, b;
-  std::vector<reid::pcm::PcmMatch> da, db;
+  std::vector<reid::pcm::ModelMatch> da, db;
   int abandoned = 0;
   for (int i = 0; i < 8; ++i)
     for (std::uint64_t seed : {700u, 701u}) {
@@ -544,7 +544,7 @@ TEST(PcmGallery, AProbeFarFromEveryModelSaysNotConverged) {
   Cloud p = probe_of(0, 800);
   for (auto& x : p.points) x.z() += 2.f;
   reid::IdentityScores out;
-  std::vector<reid::pcm::PcmMatch> details;
+  std::vector<reid::pcm::ModelMatch> details;
   g.match(p, Eigen::Isometry3f::Identity(), out, &details);
   EXPECT_EQ(out.status, Status::kNotConverged);
   for (const auto& d : details) {

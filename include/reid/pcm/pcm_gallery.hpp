@@ -33,7 +33,13 @@
 // not a person): the scores are then the fitness at the transforms reached, and match_details() says
 // per model what ICP did.
 //
-// Thread safety: const members (match) are safe to call concurrently; enrol/remove need exclusive access.
+// Allocation: match() with a Workspace (one per calling thread, reused) allocates nothing once the
+// workspace and `out` have held a probe and a gallery of that size (the probe's positions are copied into
+// the workspace, the two voxel grids and ICP's pair list reuse its buffers); without one, each call builds
+// a workspace.
+//
+// Thread safety: const members (match) are safe to call concurrently, each caller with its own
+// Workspace; enrol/remove need exclusive access.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -64,7 +70,7 @@ struct PcmGallerySetting {
 };
 
 /// What matching one probe against one model gave. A plain value type.
-struct PcmMatch {
+struct ModelMatch {
   IdentityId id = 0;
   registration::IcpResult icp;  ///< transform T_model_probe, converged, iterations, ICP fitness (m^2)
   FitnessResult fitness;        ///< Eq. 1 at icp.transform (abandoned: a lower bound)
@@ -75,6 +81,13 @@ struct PcmMatch {
 class PcmGallery {
  public:
   using Setting = PcmGallerySetting;
+
+  /// Reused buffers of one matching caller (see the top of this header). One per thread: not shareable.
+  struct Workspace {
+    Cloud positions, small, coarse;
+    VoxelGridScratch voxel;
+    registration::IcpScratch icp;
+  };
 
   explicit PcmGallery(Setting setting = {}) : setting_(setting) {}
 
@@ -127,7 +140,17 @@ class PcmGallery {
   /// Scores from the rough alignment `T_model_probe` (the same for every model), with the per-model
   /// details in `details` when given (one entry per enrolled model, in enrolment order).
   void match(const Cloud& probe, const Eigen::Isometry3f& T_model_probe, IdentityScores& out,
-             std::vector<PcmMatch>* details) const {
+             std::vector<ModelMatch>* details) const {
+    Workspace ws;
+    match(probe, T_model_probe, out, details, ws);
+  }
+  /// match() from the identity alignment with reused buffers: no allocation in the steady state.
+  void match(const Cloud& warped_probe, IdentityScores& out, Workspace& ws) const {
+    match(warped_probe, Eigen::Isometry3f::Identity(), out, nullptr, ws);
+  }
+  /// match() with reused buffers `ws` (and `details`, when given, reused too).
+  void match(const Cloud& probe, const Eigen::Isometry3f& T_model_probe, IdentityScores& out,
+             std::vector<ModelMatch>* details, Workspace& ws) const {
     out.clear();
     if (details) details->clear();
     for (const auto& e : entries_) {
@@ -142,11 +165,14 @@ class PcmGallery {
       out.status = Status::kCloudInconsistent;
       return;
     }
-    Cloud positions, small, coarse;  // matching uses positions only: the channels are not carried
-    positions.points = probe.points;
-    VoxelGridScratch scratch;
-    Status vs = voxel_grid(positions, setting_.probe_voxel, small, scratch);
-    if (vs == Status::kOk) vs = voxel_grid(positions, setting_.icp_voxel, coarse, scratch);
+    // Matching uses positions only: the channels are not carried (copied into reused capacity).
+    Cloud& positions = ws.positions;
+    Cloud& small = ws.small;
+    Cloud& coarse = ws.coarse;
+    positions.clear();
+    positions.points.assign(probe.points.begin(), probe.points.end());
+    Status vs = voxel_grid(positions, setting_.probe_voxel, small, ws.voxel);
+    if (vs == Status::kOk) vs = voxel_grid(positions, setting_.icp_voxel, coarse, ws.voxel);
     if (vs != Status::kOk) {
       out.status = vs;
       return;
@@ -159,9 +185,9 @@ class PcmGallery {
     bool any_converged = false;
     for (std::size_t i = 0; i < entries_.size(); ++i) {
       const Entry& e = *entries_[i];
-      PcmMatch m;
+      ModelMatch m;
       m.id = e.id;
-      m.icp = registration::icp(coarse.points, e.target, T_model_probe, setting_.icp);
+      m.icp = registration::icp(coarse.points, e.target, T_model_probe, setting_.icp, ws.icp);
       any_converged = any_converged || m.icp.converged;
       const float bound = setting_.early_abandonment ? best : std::numeric_limits<float>::infinity();
       m.fitness = fitness(small.points, e.model, m.icp.transform, bound);

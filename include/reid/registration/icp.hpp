@@ -99,11 +99,19 @@ class IcpTarget {
   return true;
 }
 
+/// Scratch memory of icp() (each source point's previous pair), reused across calls so that matching in
+/// a loop allocates nothing once it has held as many source points.
+/// Thread safety: one per thread.
+struct IcpScratch {
+  std::vector<std::uint32_t> previous;
+};
+
 /// Aligns `source` to `target` starting from `initial` (T_target_source; the rough alignment, e.g. the
-/// identity between two standard-pose clouds). See the top for the stopping rules and the statuses.
+/// identity between two standard-pose clouds), with reused `scratch`. See the top for the stopping rules
+/// and the statuses.
 [[nodiscard]] inline IcpResult icp(const std::vector<Eigen::Vector3f>& source, const IcpTarget& target,
-                                   const Eigen::Isometry3f& initial = Eigen::Isometry3f::Identity(),
-                                   const IcpSetting& setting = {}) {
+                                   const Eigen::Isometry3f& initial, const IcpSetting& setting,
+                                   IcpScratch& scratch) {
   IcpResult r;
   r.transform = initial;
   if (source.empty() || target.empty()) {
@@ -117,7 +125,8 @@ class IcpTarget {
   const float max_d = setting.max_correspondence_distance;
   // Warm start: each source point's pair of the previous iteration bounds its search (the nearest point
   // is at most as far as the previous pair, moved by the new transform): same pairs, far fewer nodes.
-  std::vector<std::uint32_t> previous(source.size(), detail::kNoPair);
+  std::vector<std::uint32_t>& previous = scratch.previous;
+  previous.assign(source.size(), detail::kNoPair);
   const std::size_t min_pairs = setting.min_correspondences < 3 ? 3 : setting.min_correspondences;
   double prev_mse = std::numeric_limits<double>::infinity();
   const int iterations = setting.max_iterations < 1 ? 1 : setting.max_iterations;
@@ -181,6 +190,14 @@ class IcpTarget {
   r.converged = false;
   r.status = Status::kNotConverged;
   return r;
+}
+
+/// icp() with its own scratch (allocates one index per source point).
+[[nodiscard]] inline IcpResult icp(const std::vector<Eigen::Vector3f>& source, const IcpTarget& target,
+                                   const Eigen::Isometry3f& initial = Eigen::Isometry3f::Identity(),
+                                   const IcpSetting& setting = {}) {
+  IcpScratch scratch;
+  return icp(source, target, initial, setting, scratch);
 }
 
 }  // namespace reid::registration
