@@ -48,6 +48,11 @@ if(TARGET reid::pcl AND TARGET reid::opencv)
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
     target_compile_definitions(test_pcl PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
+  # CloudGroundPlane on the real five-people frame (read through PCL).
+  reid_test(test_pcm_ground_pcl SOURCES test_pcm_ground_pcl.cpp LIBS reid::pcl)
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    target_compile_definitions(test_pcm_ground_pcl PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 if(TARGET reid::flann AND TARGET reid::opencv)
   reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
@@ -202,6 +207,9 @@ if(TARGET reid::opencv AND TARGET reid::flann)
   target_link_libraries(test_odr PRIVATE reid::opencv reid::flann reid_warnings)
   add_test(NAME odr.two_translation_units_link_and_run COMMAND test_odr)
 endif()
+
+# The PCM pipeline with the library's stages, and the ground plane from depth (its own program: small).
+reid_test(test_pcm_eval SOURCES test_pcm_eval.cpp LIBS reid::reid)
 
 # Steady-state allocations, counted through a replaced global operator new (its own program).
 reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
