@@ -28,6 +28,7 @@
 #include "eval/datasets.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/options.hpp"
+#include "eval/pcm_methods.hpp"
 #include "eval/skeleton_datasets.hpp"
 #include "eval/skeleton_methods.hpp"
 #include "eval/sps_methods.hpp"
@@ -42,6 +43,7 @@ using reid_eval::Options;
 std::vector<reid_eval::MethodInfo> all_methods() {
   auto out = reid_eval::sps_method_list();
   for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back({name, what, false, true});
+  for (const auto& [name, what] : reid_eval::pcm_method_list()) out.push_back({name, what, false, false});
   return out;
 }
 
@@ -207,6 +209,9 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
       reid_eval::bad_args("method " + m + " needs colour images; " + spec + " has none");
     if (it->needs_skeleton && !contents.skeleton)
       reid_eval::bad_args("method " + m + " needs skeletons; " + spec + " has none");
+    if (reid_eval::is_pcm_method(m))
+      if (const auto why = reid_eval::pcm_refusal(contents); !why.empty())
+        reid_eval::bad_args("method " + m + " does not apply to " + spec + ": " + why);
   }
   if (names.empty()) {
     names = default_methods(contents);
@@ -241,7 +246,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
   std::vector<reid_eval::AnySpsMethod> sps;
   const bool crops = !contents.skeleton;  // no skeleton: joints placed from the image
   for (const auto& n : names) {
-    if (is_skeleton_method(n)) continue;
+    if (is_skeleton_method(n) || reid_eval::is_pcm_method(n)) continue;
     if (auto m = reid_eval::make_sps_method(n, crops)) {
       sps.push_back(std::move(*m));
     } else {
@@ -256,6 +261,12 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
   for (const auto& n : names)
     if (is_skeleton_method(n)) skeleton_methods.push_back(n);
   std::map<reid_eval::FrameKey, SkeletonFrame<DJS>> skeletons;
+  std::vector<std::string> pcm_methods;
+  for (const auto& n : names)
+    if (reid_eval::is_pcm_method(n)) pcm_methods.push_back(n);
+  std::optional<reid_eval::PcmMethods<DJS>> pcm;
+  if (!pcm_methods.empty()) pcm.emplace();
+  reid_eval::SequenceFloors<DJS> floors;  // skeleton methods on depth data without a ground plane
 
   {
     Progress bar(name + " (" + std::to_string(used.size()) + " frames)", used.size());
@@ -266,9 +277,17 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
         const auto f = sps_view(fd, tmp);
         for (auto& m : sps) std::visit([&](auto& mm) { mm.extract(f, key); }, m);
       }
-      if (!skeleton_methods.empty()) skeletons[key] = {fd.skeleton, fd.ground_plane};
+      if (!skeleton_methods.empty()) {
+        skeletons[key] = {fd.skeleton, fd.ground_plane};
+        if (!fd.ground_plane) floors.add(key.first, fd.view());
+      }
+      if (pcm) pcm->extract(fd.view(), key);
       bar.step();
     }
+    if (pcm) pcm->finish_sequences();
+    floors.fit();
+    for (auto& [key, sf] : skeletons)
+      if (!sf.ground_plane) sf.ground_plane = floors.plane(key.first);
   }
   for (std::size_t v = 0; v < variants.size(); ++v) {
     Table t;
@@ -294,6 +313,12 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
     }
     for (const auto& n : skeleton_methods) {
       auto r = evaluate_skeleton<DJS>(n, t.title, skeletons, ds.sequences(), trials[v]);
+      r.dataset = t.title;
+      reid_eval::note_shots(r, variants[v], trials[v], ds.sequences());
+      t.rows.push_back(std::move(r));
+    }
+    for (const auto& n : pcm_methods) {
+      auto r = pcm->evaluate(n, ds.sequences(), variants[v], trials[v]);
       r.dataset = t.title;
       reid_eval::note_shots(r, variants[v], trials[v], ds.sequences());
       t.rows.push_back(std::move(r));

@@ -224,6 +224,9 @@ elseif(TARGET reid_eval)
   add_test(NAME cli.reid_eval COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval>
                                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval.cmake)
   set_tests_properties(cli.reid_eval PROPERTIES LABELS cli TIMEOUT 300)
+  add_test(NAME cli.reid_eval_pcm COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval> -DCROPS=${REID_DATA_DIR}/caviar4reid
+                                          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_pcm -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval_pcm.cmake)
+  set_tests_properties(cli.reid_eval_pcm PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
 # C++20: the same headers, with the policy traits as concepts.
