@@ -23,7 +23,7 @@ endfunction()
 
 # Pure core (Eigen only).
 reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_synth.cpp test_io.cpp test_demo.cpp test_tracker.cpp
-          test_skeleton_descriptor.cpp test_learned_metric.cpp test_pcm_body.cpp test_pcm_registration.cpp test_frame_cloud.cpp LIBS reid::reid)
+          test_skeleton_descriptor.cpp test_learned_metric.cpp test_pcm_body.cpp test_pcm_registration.cpp test_frame_cloud.cpp test_pcm_eval.cpp LIBS reid::reid)
 # OpenCV and FLANN adapters, checked against the references (only with their components).
 if(TARGET reid::opencv)
   reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_freak_orb.cpp test_plot.cpp test_alloc_descriptors.cpp test_datasets.cpp
@@ -38,7 +38,7 @@ if(TARGET reid::pcl AND TARGET reid::opencv)
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)  # as for the component (top-level CMakeLists.txt)
   find_package(PCL 1.13 QUIET COMPONENTS common io kdtree search filters registration surface features)
   unset(CMAKE_DISABLE_FIND_PACKAGE_VTK)
-  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
+  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp test_pcm_ground_pcl.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
             pcl_filters pcl_registration pcl_surface pcl_features)
   # g++ 12 -O2 flags PCL 1.13's own SVD step (transformation_estimation_svd.hpp) with -Warray-bounds.
   target_compile_options(test_pcl PRIVATE -Wno-array-bounds)
@@ -217,6 +217,9 @@ elseif(TARGET reid_eval)
   add_test(NAME cli.reid_eval COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval>
                                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval.cmake)
   set_tests_properties(cli.reid_eval PROPERTIES LABELS cli TIMEOUT 300)
+  add_test(NAME cli.reid_eval_pcm COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval> -DCROPS=${REID_DATA_DIR}/caviar4reid
+                                          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_pcm -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval_pcm.cmake)
+  set_tests_properties(cli.reid_eval_pcm PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
 # C++20: the same headers, with the policy traits as concepts.

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "reid/descriptors3d/colour_histogram.hpp"
+#include "reid/descriptors3d/fpfh.hpp"
+#include "reid/descriptors3d/pfh.hpp"
 #include "reid/descriptors3d/shot.hpp"
 #include "sps_methods_impl.hpp"
 
@@ -28,7 +30,10 @@ struct Cloud3D {
 
 /// SPS Table I's 3D descriptors, each with TJ and NHF (default distance: Euclidean).
 auto cloud_descriptors() {
-  return std::make_tuple(Cloud3D<reid::Shot>{"shot", "SHOT (ours, equal to PCL's SHOTEstimation), R = 0.10 m"},
+  return std::make_tuple(Cloud3D<reid::Pfh>{"pfh", "PFH (ours, equal to PCL's PFHEstimation), R = 0.10 m"},
+                         Cloud3D<reid::PfhRgb>{"pfhrgb", "PFHRGB (ours, equal to PCL's PFHRGBEstimation)"},
+                         Cloud3D<reid::Fpfh>{"fpfh", "FPFH (ours, equal to PCL's FPFHEstimation)"},
+                         Cloud3D<reid::Shot>{"shot", "SHOT (ours, equal to PCL's SHOTEstimation)"},
                          Cloud3D<reid::ShotRgb>{"shotrgb", "SHOTRGB (ours, equal to PCL's SHOTColorEstimation)"});
 }
 using CloudJointPolicies = TypeList<reid::TrackedJoints, reid::NoHandsFeet<reid::TrackedJoints>>;
