@@ -196,7 +196,9 @@ class PcmMethods {
       }
       reid::Frame<JS> f;
       f.skeleton = &*pf.skeleton;
-      f.ground_plane = pf.ground_plane ? pf.ground_plane : fitted[key.first];
+      // emplace, not an optional-to-optional copy: g++ 12 -O3 flags that copy maybe-uninitialized.
+      const std::optional<reid::GroundPlane>& plane = pf.ground_plane ? pf.ground_plane : fitted[key.first];
+      if (plane) f.ground_plane.emplace(*plane);
       pf.describe = pipeline_.describe(f, ws_);
       if (pf.describe == reid::Status::kOk) pf.descriptor = ws_.descriptor;
     }

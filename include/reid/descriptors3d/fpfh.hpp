@@ -145,7 +145,7 @@ struct Fpfh {
       s.todo.push_back(it->second);
       s.row_of[q.index] = static_cast<std::int32_t>(s.incr.size());
       s.incr.push_back(0.f);
-      s.counts.resize(s.counts.size() + 3 * kBins, 0u);
+      s.counts.resize(s.counts.size() + 3 * static_cast<std::size_t>(kBins), 0u);
     }
     // A ball point's normal, estimated at its first use here; false when it has none.
     auto normal_of = [&](std::size_t o) -> bool {
@@ -231,7 +231,7 @@ struct Fpfh {
       const float incr = s.incr[row];
       for (int f = 0; f < 3; ++f)
         for (int b = 0; b < kBins; ++b) {
-          const std::size_t d = static_cast<std::size_t>(f * kBins + b);
+          const std::size_t d = static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
           const float v = detail::repeated_sum(incr, c[d]) * w;
           sum[f] += v;
           h[d] += v;
@@ -240,7 +240,7 @@ struct Fpfh {
     for (int f = 0; f < 3; ++f) {
       const double scale = sum[f] != 0.0 ? 100.0 / sum[f] : 0.0;
       for (int b = 0; b < kBins; ++b) {
-        const std::size_t d = static_cast<std::size_t>(f * kBins + b);
+        const std::size_t d = static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
         out[d] = static_cast<float>(h[d] * scale);
       }
     }

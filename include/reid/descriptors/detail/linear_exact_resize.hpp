@@ -189,7 +189,7 @@ inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, i
     }
   }
   for (int y = 0; y < dh; ++y) {
-    const LinearTap& t = ty[static_cast<std::size_t>(dy0 + y)];
+    const LinearTap& t = ty[static_cast<std::size_t>(dy0) + static_cast<std::size_t>(y)];
     const float* a = s.rows.data() + static_cast<std::size_t>(t.i0 - r_lo) * hstride;
     const float* b = s.rows.data() + static_cast<std::size_t>(t.i1 - r_lo) * hstride;
     const auto d0 = static_cast<float>(t.c0), d1 = static_cast<float>(t.c1);

@@ -170,8 +170,9 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
   //    Neighbouring samples hit the same bins, so consecutive updates of one histogram would wait
   //    on each other's stores: even and odd samples go to two copies, summed afterwards.
   constexpr int hist_len = (d + 2) * (d + 2) * (n + 2);
-  float* hist_pair = sized(s.hist, 2 * hist_len);
-  std::fill(hist_pair, hist_pair + 2 * hist_len, 0.f);
+  constexpr std::size_t pair_len = 2 * static_cast<std::size_t>(hist_len);
+  float* hist_pair = sized(s.hist, pair_len);
+  std::fill(hist_pair, hist_pair + pair_len, 0.f);
   for (std::size_t k = 0; k < count; ++k) {
     float* hist = hist_pair + (k & 1) * hist_len;
     float rbin = sr[k], cbin = sc[k], obin = (so[k] - ori) * bins_per_deg;

@@ -544,16 +544,16 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
 /// once (the ratio depends only on the two 8-bit values): as rgb_pair_features + cos_bin_rgb with 5 bins.
 [[nodiscard]] inline std::uint8_t colour_ratio_bin5(int a, int b) noexcept {
   static const std::vector<std::uint8_t> table = [] {
-    std::vector<std::uint8_t> t(256 * 256);
+    std::vector<std::uint8_t> t(std::size_t{256} * 256);
     for (int x = 0; x < 256; ++x)
       for (int y = 0; y < 256; ++y) {
         float r = y != 0 ? static_cast<float>(x) / static_cast<float>(y) : 1.0f;
         if (r > 1.0f) r = -1.0f / r;
-        t[static_cast<std::size_t>(x * 256 + y)] = static_cast<std::uint8_t>(cos_bin_rgb(r, 5));
+        t[static_cast<std::size_t>(x) * 256 + static_cast<std::size_t>(y)] = static_cast<std::uint8_t>(cos_bin_rgb(r, 5));
       }
     return t;
   }();
-  return table[static_cast<std::size_t>(a * 256 + b)];
+  return table[static_cast<std::size_t>(a) * 256 + static_cast<std::size_t>(b)];
 }
 
 }  // namespace reid::detail
