@@ -124,8 +124,8 @@ class SequenceFloors {
 /// Thread safety: a plain value type.
 template <class JS>
 struct PcmFrame {
-  reid::Cloud warped;                         ///< standard-pose cloud (1 cm voxels), empty when the warp failed
-  reid::Status warp = reid::Status::kOk;      ///< PcmPipeline::warp()'s status
+  reid::Cloud warped;                          ///< standard-pose cloud (1 cm voxels), empty when the warp failed
+  reid::Status warp = reid::Status::kOk;       ///< PcmPipeline::warp()'s status
   std::optional<reid::Skeleton<JS>> skeleton;  ///< for the skeleton descriptor
   std::optional<reid::GroundPlane> ground_plane;
   std::optional<typename reid::pcm::SkeletonD13<JS>::Vector> descriptor;  ///< set by finish_sequences()
@@ -184,8 +184,8 @@ class PcmMethods {
       const auto fit = acc.result();
       ++planes_[fit.quality];
       if (fit.status() == reid::Status::kOk)
-        fitted[seq] = reid::GroundPlane(fit.plane.normal.x(), fit.plane.normal.y(), fit.plane.normal.z(),
-                                        fit.plane.offset);
+        fitted[seq] =
+            reid::GroundPlane(fit.plane.normal.x(), fit.plane.normal.y(), fit.plane.normal.z(), fit.plane.offset);
       else
         fitted[seq] = std::nullopt;
     }
@@ -196,7 +196,10 @@ class PcmMethods {
       }
       reid::Frame<JS> f;
       f.skeleton = &*pf.skeleton;
-      // emplace, not an optional-to-optional copy: g++ 12 -O3 flags that copy maybe-uninitialized.
+      // The optional's payload is written before it is disengaged: copies of a frame whose plane was
+      // never set read uninitialised bytes otherwise, which g++ 12 -O3 flags (maybe-uninitialized).
+      f.ground_plane = reid::GroundPlane::Zero();
+      f.ground_plane.reset();
       const std::optional<reid::GroundPlane>& plane = pf.ground_plane ? pf.ground_plane : fitted[key.first];
       if (plane) f.ground_plane.emplace(*plane);
       pf.describe = pipeline_.describe(f, ws_);
@@ -265,8 +268,9 @@ class PcmMethods {
         r.figures.emplace_back(std::string("ground_plane fitted to feet: ") + plane_quality_name(q),
                                static_cast<double>(n));
     }
-    r.notes.emplace_back("pcm", "ModelBuilder (1 cm voxels, per-part ICP, MLS) per gallery identity; PcmGallery "
-                                "(probe 4 cm, ICP, Eq. 1-2 fitness); standard pose per sequence");
+    r.notes.emplace_back("pcm",
+                         "ModelBuilder (1 cm voxels, per-part ICP, MLS) per gallery identity; PcmGallery "
+                         "(probe 4 cm, ICP, Eq. 1-2 fitness); standard pose per sequence");
     if (fused) r.notes.emplace_back("fusion", "Eq. 5: PCM fitness x SkeletonD13 Euclidean distance (ProductFusion)");
     return r;
   }
@@ -296,8 +300,9 @@ class PcmMethods {
   class TrialGallery {
    public:
     TrialGallery(bool fused, const Pipeline& p)
-        : fused_(fused), pipeline_(&p), skeleton_(typename Pipeline::skeleton_gallery_type::Setting{
-                                            reid::pcm::SkeletonMetric::kEuclidean}) {}
+        : fused_(fused),
+          pipeline_(&p),
+          skeleton_(typename Pipeline::skeleton_gallery_type::Setting{reid::pcm::SkeletonMetric::kEuclidean}) {}
 
     reid::Status enrol_frames(reid::IdentityId id, const std::vector<const PcmFrame<JS>*>& fs, std::size_t& used) {
       reid::pcm::ModelBuilder builder;

@@ -51,10 +51,17 @@ void for_each_cloud_method(F&& f) {
       cloud_descriptors());
 }
 
+/// The person's cloud of a 3D method: every second depth pixel in x and y (a quarter of the points,
+/// a 320x240 cloud from a 640x480 sensor). PFH's cost grows with the square of the points within R
+/// (4 million pairs a joint on a full-resolution demo person, 120 ms a frame; FPFH 460 ms): at a
+/// quarter of the points the demo's whole table runs in minutes, and R keeps its metric meaning.
+constexpr int kCloudStride = 2;
+
 template <class P>
 SpsRunner cloud_runner(const std::string& name) {
   auto m = std::make_shared<SpsMethod<P>>();
   m->name = name;
+  m->scratch.cloud.setting.cloud.stride = kCloudStride;
   return runner_of(std::move(m));
 }
 

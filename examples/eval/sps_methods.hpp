@@ -151,7 +151,8 @@ inline std::vector<MethodInfo> sps_method_list() {
 
 /// The methods on the person's point cloud (depth and mask): SPS Table I's 3D descriptors at the
 /// joints' 3D points (TJ, and NHF as the paper runs them) and its colour-histogram baselines,
-/// matched with the Bhattacharyya distance (their pipelines in sps_cloud.cpp).
+/// matched with the Bhattacharyya distance (their pipelines in sps_cloud.cpp; the person's cloud at
+/// every second depth pixel in x and y).
 std::vector<MethodInfo> cloud_method_list();
 /// The names of cloud_method_list() that run on RGB-D data when no --method is given.
 std::vector<std::string> default_cloud_methods();

@@ -93,6 +93,23 @@ if(NOT jpg STREQUAL "ffd8ff")
   message(FATAL_ERROR "s.jpg is not a JPEG (${jpg})")
 endif()
 
+# The methods on the person's cloud (3D descriptors, colour histograms) run on the demo's RGB-D frames
+# and re-identify: PFHRGB and the global histogram far above chance (25 %) on four easy people.
+execute_process(COMMAND ${REID_EVAL} --dataset synth:easy --identities 4 --frames 3 --method sps-pfhrgb-nhf
+                        --method sps-shotrgb-nhf --method hist-global --json ${WORK}/cloud.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "reid_eval with the cloud methods failed (${rc}):\n${out}\n${err}")
+endif()
+file(READ ${WORK}/cloud.json json)
+foreach(i 0 2)
+  string(JSON m GET "${json}" ${i} method)
+  string(JSON r1 GET "${json}" ${i} rank1)
+  if(r1 LESS 0.6)
+    message(FATAL_ERROR "${m}: rank-1 ${r1} on four easy demo people, expected >= 0.6\n${out}")
+  endif()
+endforeach()
+
 execute_process(COMMAND ${REID_EVAL} --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "sps-sift-aj-nhf" OR NOT out MATCHES "synth:easy" OR NOT out MATCHES "caviar4reid"
    OR NOT out MATCHES "ucalgary")
