@@ -36,8 +36,8 @@ using V3 = Eigen::Vector3f;
 constexpr float kRadius = 0.10f;
 
 struct Input {
-  reid::Cloud bare;     // positions and colours
-  reid::Cloud cloud;    // with a normal per point (points without one dropped)
+  reid::Cloud bare;   // positions and colours
+  reid::Cloud cloud;  // with a normal per point (points without one dropped)
   std::vector<V3> joints;
   std::vector<reid::Keypoint> kps;
   std::vector<int> needed;  // indices (into cloud) of the normals FPFH reads
@@ -48,8 +48,8 @@ const Input& input() {
     Input r;
     const auto path = std::filesystem::path(REID_DATA_DIR) / "pcl-five-people" / "five_people.pcd";
     auto people = reid::test::five_people_segmented(path);
-    const auto largest = std::max_element(people.begin(), people.end(),
-                                          [](const reid::Cloud& a, const reid::Cloud& b) { return a.size() < b.size(); });
+    const auto largest = std::max_element(
+        people.begin(), people.end(), [](const reid::Cloud& a, const reid::Cloud& b) { return a.size() < b.size(); });
     const std::size_t step = std::max<std::size_t>(1, largest->size() / 10000);
     reid::Cloud sub;
     for (std::size_t i = 0; i < largest->size(); i += step) {

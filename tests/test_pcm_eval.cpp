@@ -30,8 +30,8 @@ const reid::synth::Generator& demo() {
   return g;
 }
 
-std::vector<reid::synth::Frame> demo_frames(reid::IdentityId id, reid::synth::SequenceKind kind, int n,
-                                            int first = 0, int step = 1) {
+std::vector<reid::synth::Frame> demo_frames(reid::IdentityId id, reid::synth::SequenceKind kind, int n, int first = 0,
+                                            int step = 1) {
   std::vector<reid::synth::Frame> out;
   for (int i = 0; i < n; ++i) out.push_back(demo().frame(static_cast<int>(id), kind, first + i * step));
   return out;

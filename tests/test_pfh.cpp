@@ -167,7 +167,8 @@ std::vector<V3> body_points(const Cloud& person) {
     for (const auto& p : person.points) {
       const float dh = std::abs(reid::test::five_people_height(p) - h);
       if (dh > 0.02f) continue;
-      const float off = std::hypot(p.x() - mean.x(), p.z() - mean.z()) + 0.2f * static_cast<float>(k % 3) * (p.x() - mean.x());
+      const float off =
+          std::hypot(p.x() - mean.x(), p.z() - mean.z()) + 0.2f * static_cast<float>(k % 3) * (p.x() - mean.x());
       if (off < best) {
         best = off;
         at = p;
@@ -187,7 +188,8 @@ std::vector<reid::Keypoint> keypoints_at(const std::vector<V3>& pts) {
 }
 
 template <class D>
-std::vector<float> ours(const D& d, const Cloud& cloud, const std::vector<V3>& pts, std::vector<std::uint8_t>& described) {
+std::vector<float> ours(const D& d, const Cloud& cloud, const std::vector<V3>& pts,
+                        std::vector<std::uint8_t>& described) {
   FrameCloud fc;
   fc.adopt(cloud);
   EXPECT_EQ(fc.prepare(), Status::kOk);

@@ -194,7 +194,7 @@ TEST(ShotLrf, OnATiedVoteTheFiveNeighboursAroundTheMedianDecideTheSignAsInPcl) {
   // Three neighbours at +x, three at -x: the majority rule ties (3 - 3) for the x axis. Sorted by
   // distance they alternate -, +, -, +, -, + (all distances distinct, so both sides sort alike): the
   // five around the median (ranks 1..5) hold three at +x, so x points to +x; mirrored, to -x.
-  std::vector<V3> pts{V3(0.05f, 0.001f, 0.f),       V3(0.04f, -0.002f, 0.001f),   V3(0.03f, 0.003f, -0.001f),
+  std::vector<V3> pts{V3(0.05f, 0.001f, 0.f),       V3(0.04f, -0.002f, 0.001f),     V3(0.03f, 0.003f, -0.001f),
                       V3(-0.045f, 0.002f, 0.0005f), V3(-0.035f, -0.001f, -0.0005f), V3(-0.025f, -0.003f, 0.001f)};
   Eigen::Matrix3f rf;
   ASSERT_TRUE(lrf_of(pts, V3::Zero(), 0.1, rf));

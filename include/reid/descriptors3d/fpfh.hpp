@@ -19,11 +19,11 @@
 // then a sweep along x), and the pair feature of two points that both need an SPFH computed once and
 // added to both (it does not depend on the order of the pair; detail/pair_features.hpp).
 //
-// Pairs without a feature are binned as zeros, as PCL 1.13 does (pfh.hpp). Differences from PCL: as Pfh: pairs with a non-finite normal are skipped (still counted in
-// n_q); a joint with fewer than `min_neighbours` points within R, or a NaN joint, is not described.
-// SPFH bins are PCL's float sums of their increments (detail::repeated_sum); the weighted sum runs in
-// the joint's neighbour order (nearest first, as PCL's sorted search), so values agree with PCL to
-// float rounding of the weights.
+// Pairs without a feature are binned as zeros, as PCL 1.13 does (pfh.hpp). Differences from PCL: as Pfh: pairs with a
+// non-finite normal are skipped (still counted in n_q); a joint with fewer than `min_neighbours` points within R, or a
+// NaN joint, is not described. SPFH bins are PCL's float sums of their increments (detail::repeated_sum); the weighted
+// sum runs in the joint's neighbour order (nearest first, as PCL's sorted search), so values agree with PCL to float
+// rounding of the weights.
 //
 // Thread safety: const member functions are safe to call concurrently (each call uses its own
 // scratch); the FrameCloud passed in needs exclusive access. Mutating the setting needs exclusive access.
@@ -80,21 +80,21 @@ struct Fpfh {
  private:
   struct Scratch {
     std::vector<search::Neighbour> joint_nb, ball;
-    std::vector<std::int32_t> row_of;    // cloud index -> SPFH row, -1: none yet
-    std::vector<std::uint8_t> pending;   // per ball entry: needs its SPFH in this batch, not yet done
-    std::vector<std::uint32_t> counts;   // kBins * 3 per row
-    std::vector<float> incr;             // per row: 100 / (n_q - 1)
-    std::vector<std::uint32_t> order;    // ball entries sorted by x
-    std::vector<float> xs;               // their x
-    std::vector<Eigen::Vector4f> p, n;   // ball entries' positions and normals (w = 0)
-    std::vector<std::uint32_t> idx;      // sorted ball entry -> cloud index
-    std::vector<std::uint8_t> has_n;     // sorted ball entry's normal: 0 not yet asked, 1 finite, 2 none
+    std::vector<std::int32_t> row_of;   // cloud index -> SPFH row, -1: none yet
+    std::vector<std::uint8_t> pending;  // per ball entry: needs its SPFH in this batch, not yet done
+    std::vector<std::uint32_t> counts;  // kBins * 3 per row
+    std::vector<float> incr;            // per row: 100 / (n_q - 1)
+    std::vector<std::uint32_t> order;   // ball entries sorted by x
+    std::vector<float> xs;              // their x
+    std::vector<Eigen::Vector4f> p, n;  // ball entries' positions and normals (w = 0)
+    std::vector<std::uint32_t> idx;     // sorted ball entry -> cloud index
+    std::vector<std::uint8_t> has_n;    // sorted ball entry's normal: 0 not yet asked, 1 finite, 2 none
     std::vector<std::pair<std::uint32_t, std::uint32_t>> idx_pos;  // (cloud index, sorted position)
-    std::vector<std::uint32_t> todo;     // sorted positions of this batch's pending points
-    detail::PairSoA soa;                 // sorted ball entries (normals once known, else 0)
-    detail::PairSoA pair;                // q (first) and the points it pairs with
-    std::vector<std::uint32_t> cand;     // their sorted positions (from 1)
-    std::vector<std::uint8_t> done;      // sorted ball entry got its SPFH in this batch
+    std::vector<std::uint32_t> todo;                               // sorted positions of this batch's pending points
+    detail::PairSoA soa;                                           // sorted ball entries (normals once known, else 0)
+    detail::PairSoA pair;                                          // q (first) and the points it pairs with
+    std::vector<std::uint32_t> cand;                               // their sorted positions (from 1)
+    std::vector<std::uint8_t> done;                                // sorted ball entry got its SPFH in this batch
     std::vector<std::int32_t> b1, b2, b3;
     std::vector<std::uint8_t> out;
   };
@@ -196,8 +196,8 @@ struct Fpfh {
         const bool r_pending = s.pending[r] != 0;
         int b[3] = {s.b1[c], s.b2[c], s.b3[c]};
         bool tie = false;
-        const bool ok = s.out[c] == 1 ||
-                         (s.out[c] == 2 && detail::pair_bins(s.p[o], s.n[o], s.p[r], s.n[r], kBins, b, tie));
+        const bool ok =
+            s.out[c] == 1 || (s.out[c] == 2 && detail::pair_bins(s.p[o], s.n[o], s.p[r], s.n[r], kBins, b, tie));
         if (!ok) b[0] = b[1] = b[2] = detail::zero_bin(kBins);  // PCL bins a pair without a feature as zeros
         add(s, row, b);
         if (!r_pending) continue;
@@ -231,7 +231,8 @@ struct Fpfh {
       const float incr = s.incr[row];
       for (int f = 0; f < 3; ++f)
         for (int b = 0; b < kBins; ++b) {
-          const std::size_t d = static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
+          const std::size_t d =
+              static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
           const float v = detail::repeated_sum(incr, c[d]) * w;
           sum[f] += v;
           h[d] += v;
@@ -240,7 +241,8 @@ struct Fpfh {
     for (int f = 0; f < 3; ++f) {
       const double scale = sum[f] != 0.0 ? 100.0 / sum[f] : 0.0;
       for (int b = 0; b < kBins; ++b) {
-        const std::size_t d = static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
+        const std::size_t d =
+            static_cast<std::size_t>(f) * static_cast<std::size_t>(kBins) + static_cast<std::size_t>(b);
         out[d] = static_cast<float>(h[d] * scale);
       }
     }

@@ -127,7 +127,8 @@ struct Pfh {
           bool tie = false;
           if (h.out[j] == 0 || (h.out[j] == 2 && !detail::pair_bins(h.p4(i), h.n4(i), h.p4(j), h.n4(j), S, b, tie)))
             b[0] = b[1] = b[2] = detail::zero_bin(S);  // PCL bins a pair without a feature as zeros
-          ++count[static_cast<std::size_t>(b[0]) + static_cast<std::size_t>(S) * static_cast<std::size_t>(b[1] + S * b[2])];
+          ++count[static_cast<std::size_t>(b[0]) +
+                  static_cast<std::size_t>(S) * static_cast<std::size_t>(b[1] + S * b[2])];
         }
       }
       // NOLINTNEXTLINE(bugprone-integer-division): PCL divides by the integer pair count, as here
@@ -184,8 +185,10 @@ struct PfhRgb {
             b[0] = b[1] = b[2] = detail::zero_bin(S);
             std::copy(last, last + 3, b + 3);
           }
-          ++count[static_cast<std::size_t>(b[0]) + static_cast<std::size_t>(S) * static_cast<std::size_t>(b[1] + S * b[2])];
-          ++count[static_cast<std::size_t>(kHalf + b[3]) + static_cast<std::size_t>(S) * static_cast<std::size_t>(b[4] + S * b[5])];
+          ++count[static_cast<std::size_t>(b[0]) +
+                  static_cast<std::size_t>(S) * static_cast<std::size_t>(b[1] + S * b[2])];
+          ++count[static_cast<std::size_t>(kHalf + b[3]) +
+                  static_cast<std::size_t>(S) * static_cast<std::size_t>(b[4] + S * b[5])];
         }
       }
       // NOLINTNEXTLINE(bugprone-integer-division): PCL divides by the integer pair count, as here

@@ -110,8 +110,7 @@ struct IcpScratch {
 /// identity between two standard-pose clouds), with reused `scratch`. See the top for the stopping rules
 /// and the statuses.
 [[nodiscard]] inline IcpResult icp(const std::vector<Eigen::Vector3f>& source, const IcpTarget& target,
-                                   const Eigen::Isometry3f& initial, const IcpSetting& setting,
-                                   IcpScratch& scratch) {
+                                   const Eigen::Isometry3f& initial, const IcpSetting& setting, IcpScratch& scratch) {
   IcpResult r;
   r.transform = initial;
   if (source.empty() || target.empty()) {

@@ -12,8 +12,9 @@
 //   f1 = atan2(w.n_target, u.n_target) in [-pi, pi], f2 = v.n_target, f3 = u.d / f4 in [-1, 1].
 // A pair at the same position, or with d parallel to u, has no feature: pcl::computePairFeatures
 // returns false with zeros, and PCL 1.13's estimators ignore the false (their wrappers return true),
-// binning f1 = f2 = f3 = 0 (PFHRGB: with the colour ratios of the previous pair that had a feature). The RGB variant (PFHRGB) never swaps and adds three colour ratios
-// f5..f7 = c1/c2 per channel (1 when c2 is 0), mapped into [-1, 1] by r > 1 -> -1/r.
+// binning f1 = f2 = f3 = 0 (PFHRGB: with the colour ratios of the previous pair that had a feature). The RGB variant
+// (PFHRGB) never swaps and adds three colour ratios f5..f7 = c1/c2 per channel (1 when c2 is 0), mapped into [-1, 1] by
+// r > 1 -> -1/r.
 //
 // Arithmetic: Eigen::Vector4f with w = 0, the same expression order as PCL (a dot product is
 // (x0 y0 + x2 y2) + (x1 y1 + 0) with SSE, signed zeros included), so the features agree
@@ -164,8 +165,13 @@ inline bool rgb_pair_features(const Eigen::Vector4f& p1, const Eigen::Vector4f& 
   const float hi = std::max(ax, ay), lo = std::min(ax, ay);
   if (hi == 0.f) return std::atan2(y, x);  // signed zeros: let libm decide
   const float z = lo / hi, s = z * z;
-  float r = ((((((-0.0040540580f * s + 0.0218612288f) * s - 0.0559098861f) * s + 0.0964200441f) * s -
-               0.1390853351f) * s + 0.1994653599f) * s - 0.3332985605f) * s * z + z;
+  float r =
+      ((((((-0.0040540580f * s + 0.0218612288f) * s - 0.0559098861f) * s + 0.0964200441f) * s - 0.1390853351f) * s +
+        0.1994653599f) *
+           s -
+       0.3332985605f) *
+          s * z +
+      z;
   if (ay > ax) r = 1.57079637f - r;
   if (x < 0.f) r = 3.14159274f - r;
   return std::copysign(r, y);
@@ -276,10 +282,10 @@ inline bool rgb_pair_bins(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, 
     }
     const double top = k >= -1 ? static_cast<double>(std::uint64_t{1} << (k + 1))
                                : 1.0 / static_cast<double>(std::uint64_t{1} << (-k - 1));
-    const double u = top / 16777216.0;          // float spacing in s's binade: 2^(k - 23)
+    const double u = top / 16777216.0;  // float spacing in s's binade: 2^(k - 23)
     const float t = s + x;
     const double delta = static_cast<double>(t) - static_cast<double>(s);
-    if (delta == 0.0) return s;                 // x is below half a spacing: the sum stalls
+    if (delta == 0.0) return s;  // x is below half a spacing: the sum stalls
     const double xr = static_cast<double>(x) / u;
     const bool tie = xr - std::floor(xr) == 0.5;  // rounding alternates with the parity of s
     const double room = top - u - static_cast<double>(x) - static_cast<double>(s);
@@ -301,18 +307,14 @@ inline bool rgb_pair_bins(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, 
 /// A plain value type.
 struct PairSoA {
   std::vector<float> px, py, pz, nx, ny, nz;
-  void clear() noexcept {
-    px.clear(), py.clear(), pz.clear(), nx.clear(), ny.clear(), nz.clear();
-  }
+  void clear() noexcept { px.clear(), py.clear(), pz.clear(), nx.clear(), ny.clear(), nz.clear(); }
   void push(const Eigen::Vector4f& p, const Eigen::Vector4f& n) {
     px.push_back(p.x()), py.push_back(p.y()), pz.push_back(p.z());
     nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
   }
   [[nodiscard]] std::size_t size() const noexcept { return px.size(); }
   /// Sizes every array to n (values kept where they were).
-  void resize(std::size_t n) {
-    px.resize(n), py.resize(n), pz.resize(n), nx.resize(n), ny.resize(n), nz.resize(n);
-  }
+  void resize(std::size_t n) { px.resize(n), py.resize(n), pz.resize(n), nx.resize(n), ny.resize(n), nz.resize(n); }
   /// Entry k := entry i of `from` (k < size()).
   void set(std::size_t k, const PairSoA& from, std::size_t i) noexcept {
     px[k] = from.px[i], py[k] = from.py[i], pz[k] = from.pz[i];
@@ -335,8 +337,7 @@ enum class PairOutcome : std::uint8_t { kSkip = 0, kBinned = 1, kExact = 2 };
 /// same expression order, so every lane gives the scalar loop's result); returns where it stopped.
 template <bool Swap>
 inline std::size_t pair_bins_packets(const PairSoA& a, std::size_t i, std::size_t j0, std::size_t j1, int nbins,
-                                     std::int32_t* b1, std::int32_t* b2, std::int32_t* b3,
-                                     std::uint8_t* out) noexcept {
+                                     std::int32_t* b1, std::int32_t* b2, std::int32_t* b3, std::uint8_t* out) noexcept {
   namespace ei = Eigen::internal;
   using P = Eigen::internal::Packet4f;
   using PI = Eigen::internal::Packet4i;
@@ -510,8 +511,13 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
     const float ax = kernel_fabs(x), ay = kernel_fabs(y);
     const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
     const float z = lo / hi, q = z * z;
-    float r = ((((((-0.0040540580f * q + 0.0218612288f) * q - 0.0559098861f) * q + 0.0964200441f) * q -
-                 0.1390853351f) * q + 0.1994653599f) * q - 0.3332985605f) * q * z + z;
+    float r =
+        ((((((-0.0040540580f * q + 0.0218612288f) * q - 0.0559098861f) * q + 0.0964200441f) * q - 0.1390853351f) * q +
+          0.1994653599f) *
+             q -
+         0.3332985605f) *
+            q * z +
+        z;
     r = ay > ax ? 1.57079637f - r : r;
     r = x < 0.f ? 3.14159274f - r : r;
     r = y < 0.f ? -r : r;
@@ -524,10 +530,9 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
     const float e1 = pos1 - static_cast<float>(k1), e2 = pos2 - static_cast<float>(k2),
                 e3 = pos3 - static_cast<float>(k3);
     // Non-short-circuit | keeps the loop free of branches (vectorised).
-    const int edge = static_cast<int>(e1 < 1e-4f) | static_cast<int>(e1 > 1.f - 1e-4f) |
-                     static_cast<int>(e2 < 1e-4f) | static_cast<int>(e2 > 1.f - 1e-4f) |
-                     static_cast<int>(e3 < 1e-4f) | static_cast<int>(e3 > 1.f - 1e-4f) | static_cast<int>(hi == 0.f) |
-                     static_cast<int>(tie);
+    const int edge = static_cast<int>(e1 < 1e-4f) | static_cast<int>(e1 > 1.f - 1e-4f) | static_cast<int>(e2 < 1e-4f) |
+                     static_cast<int>(e2 > 1.f - 1e-4f) | static_cast<int>(e3 < 1e-4f) |
+                     static_cast<int>(e3 > 1.f - 1e-4f) | static_cast<int>(hi == 0.f) | static_cast<int>(tie);
     const int valid = static_cast<int>(s != 0.f) & static_cast<int>(vn != 0.f);
     b1[j] = std::min(nbins - 1, std::max(0, k1));
     b2[j] = std::min(nbins - 1, std::max(0, k2));
@@ -549,7 +554,8 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
       for (int y = 0; y < 256; ++y) {
         float r = y != 0 ? static_cast<float>(x) / static_cast<float>(y) : 1.0f;
         if (r > 1.0f) r = -1.0f / r;
-        t[static_cast<std::size_t>(x) * 256 + static_cast<std::size_t>(y)] = static_cast<std::uint8_t>(cos_bin_rgb(r, 5));
+        t[static_cast<std::size_t>(x) * 256 + static_cast<std::size_t>(y)] =
+            static_cast<std::uint8_t>(cos_bin_rgb(r, 5));
       }
     return t;
   }();
