@@ -208,8 +208,9 @@ endif()
 reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
 # The replaced operator delete frees what the replaced operator new took from malloc; at -O1 (the
 # sanitizer presets) g++ 12 inlines it into GoogleTest's `delete test` and flags the free as mismatched.
-set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp PROPERTIES COMPILE_OPTIONS
-                                                                                 -Wno-mismatched-new-delete)
+# Every unit that includes tests/support/allocation_counter.hpp.
+set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann.cpp test_freak_orb.cpp
+                            test_surf_brief.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
 
 # Concurrency (also run under ThreadSanitizer: cmake --preset tsan).
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
