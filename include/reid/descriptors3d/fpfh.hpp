@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "reid/core/keypoint.hpp"
+#include "reid/descriptors3d/detail/pair_bins_span.hpp"
 #include "reid/descriptors3d/detail/pair_features.hpp"
 #include "reid/descriptors3d/frame_cloud.hpp"
 #include "reid/search/kdtree.hpp"
