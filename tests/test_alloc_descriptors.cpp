@@ -27,6 +27,7 @@
 #include "reid/opencv/convert.hpp"
 #include "reid/opencv/orb.hpp"
 #include "support/allocation_counter.hpp"  // replaces operator new in this program
+#include "support/sanitizers.hpp"
 #include "support/splitmix.hpp"
 
 namespace {
@@ -37,7 +38,7 @@ thread_local long t_mallocs = 0;
 
 // The malloc family, forwarded to glibc's own entry points. Not under the sanitizers (they
 // own malloc) and only with glibc (which exports __libc_*).
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__GLIBC__) && !defined(REID_TEST_SANITIZED)
 #define REID_COUNT_MALLOC 1
 extern "C" {
 void* __libc_malloc(std::size_t);

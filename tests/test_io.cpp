@@ -30,6 +30,7 @@
 #include "reid/io/gallery_file.hpp"
 #include "reid/io/ucalgary.hpp"
 #include "reid/io/utkinect.hpp"
+#include "support/sanitizers.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -1156,14 +1157,8 @@ double seconds_of(const std::function<void()>& f) {
 /// True in a build with AddressSanitizer, ThreadSanitizer or MemorySanitizer, which reserve
 /// terabytes of address space: an RLIMIT_AS cannot be set under them.
 constexpr bool kSanitized =
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(REID_TEST_SANITIZED)
     true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-    true;
-#else
-    false;
-#endif
 #else
     false;
 #endif

@@ -39,12 +39,13 @@
 #include "reid/reid_pcl.hpp"
 #include "reid/search/kdtree.hpp"
 #include "support/five_people.hpp"
+#include "support/sanitizers.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using reid::Error;
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(REID_TEST_ASAN)
 // This binary runs PCL's estimators as oracles. PCL 1.13's SHOTEstimation creates its reference-frame
 // estimator inside libpcl_features (plain malloc under Debian's build), and the copy of its destructor
 // instantiated here frees it with operator delete: ASan's alloc-dealloc-mismatch check fires inside PCL,
