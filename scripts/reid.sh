@@ -3,9 +3,9 @@
 # One entry point for set-up on a fresh Debian 12 machine.
 #   scripts/reid.sh demo   install what is missing, build reid_eval, run it on the built-in synthetic people
 #   scripts/reid.sh test   install what is missing, build everything, run the whole test suite (CTest)
-#   scripts/reid.sh gates  the reliability gates (after test): clang-format check (.clang-format), ASan+UBSan
-#                          and TSan test runs, clang -Werror build, clang-tidy on every public header, a
-#                          bounded libFuzzer run of every reader
+#   scripts/reid.sh gates  the reliability gates (after test): clang-format check (.clang-format), one clang++
+#                          -Werror build with ASan+UBSan and its test run, clang-tidy on every public header,
+#                          a bounded libFuzzer run of every reader, the concurrency tests under TSan
 #   scripts/reid.sh deps   only install the missing Debian packages
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), REID_DATA_DIR (real recordings,
 # default ../shared/data), CMAKE_ARGS (extra configure arguments).
@@ -90,21 +90,22 @@ case "${1:-}" in
     t0=$SECONDS
     echo "== gate: formatting (.clang-format, check mode)"
     bash scripts/check_format.sh
-    echo "== gate: AddressSanitizer + UndefinedBehaviorSanitizer"
+    # One clang++ build serves three gates: -Werror (reid_warnings) on every target, AddressSanitizer +
+    # UndefinedBehaviorSanitizer on every test, and the compile commands clang-tidy and the fuzzers use.
+    echo "== gate: clang++ -Werror build with AddressSanitizer + UndefinedBehaviorSanitizer"
     cmake --preset asan
     cmake --build --preset asan -j "$jobs"
+    echo "== gate: the tests under ASan + UBSan, $((SECONDS - t0)) s so far"
     ctest --preset asan -j "$jobs"
+    echo "== gate: clang-tidy, $((SECONDS - t0)) s so far"
+    bash scripts/clang_tidy.sh build-asan
+    echo "== gate: fuzzers, $((SECONDS - t0)) s so far"
+    bash fuzz/run_fuzzers.sh build-asan "${REID_FUZZ_SECONDS:-7}"
     echo "== gate: ThreadSanitizer (concurrency tests), $((SECONDS - t0)) s so far"
     cmake --preset tsan
     cmake --build build-tsan -j "$jobs" --target test_concurrency test_flann
     ctest --preset tsan -j "$jobs"
     build-tsan/tests/test_flann --gtest_filter='*Concurrent*'  # FLANN's lazily built index under TSan too
-    echo "== gate: clang++ -Werror build, clang-tidy, fuzzers, $((SECONDS - t0)) s so far"
-    cmake -S . -B build-clang -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DREID_BUILD_FUZZERS=ON -DREID_HEADER_CHECK=OFF
-    cmake --build build-clang -j "$jobs"
-    ctest --test-dir build-clang -j "$jobs" -L unit --output-on-failure
-    bash scripts/clang_tidy.sh build-clang
-    bash fuzz/run_fuzzers.sh build-clang "${REID_FUZZ_SECONDS:-7}"
     echo "== gates passed in $((SECONDS - t0)) s"
     ;;
   *)
