@@ -50,6 +50,12 @@ if(TARGET reid::pcl AND TARGET reid::opencv)
     target_compile_definitions(test_pcl PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endif()
+# The SIFT-keypoint baseline (ratio-test gallery, OpenCV's SIFT detector) and the depth -> cloud path
+# on real 16-bit depth: a small program of its own, so these build without the big test binaries.
+if(TARGET reid::opencv)
+  reid_test(test_keypoint_baseline SOURCES test_ratio_test_gallery.cpp test_sift_detector.cpp test_uva_cloud.cpp
+            LIBS reid::opencv)
+endif()
 if(TARGET reid::flann AND TARGET reid::opencv)
   reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
 endif()
