@@ -27,6 +27,7 @@
 
 #include "eval/datasets.hpp"
 #include "eval/evaluate.hpp"
+#include "eval/keypoint_methods.hpp"
 #include "eval/options.hpp"
 #include "eval/pcm_methods.hpp"
 #include "eval/skeleton_datasets.hpp"
@@ -43,6 +44,7 @@ using reid_eval::Options;
 std::vector<reid_eval::MethodInfo> all_methods() {
   auto out = reid_eval::sps_method_list();
   for (auto& m : reid_eval::cloud_method_list()) out.push_back(m);
+  for (auto& m : reid_eval::keypoint_method_list()) out.push_back(m);
   for (const auto& [name, what] : reid_eval::skeleton_method_list()) out.push_back({name, what, false, true});
   for (const auto& [name, what] : reid_eval::pcm_method_list()) out.push_back({name, what, false, false});
   return out;
@@ -257,6 +259,8 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
     if (is_skeleton_method(n) || reid_eval::is_pcm_method(n)) continue;
     if (auto m = reid_eval::make_sps_method(n, crops)) {
       sps.push_back(std::move(*m));
+    } else if (auto k = reid_eval::make_keypoint_method(n)) {
+      sps.push_back(std::move(*k));
     } else {
       reid_eval::bad_args("method " + n + " does not apply to " + spec +
                           ": without skeletons every placed joint is tracked, use the -aj or -aj-nhf methods");

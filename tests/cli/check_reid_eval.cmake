@@ -110,6 +110,26 @@ foreach(i 0 2)
   endif()
 endforeach()
 
+# The SIFT-keypoint baseline of SPS Table I (OpenCV's detector in the person mask, ratio test, most
+# good matches wins) re-identifies the easy demo people far above chance (25 %), reports its timing
+# and keypoints, and refuses --matcher flann (it matches by brute force only).
+execute_process(COMMAND ${REID_EVAL} --dataset synth:easy --identities 4 --frames 3 --method sift-keypoints
+                        --json ${WORK}/kp.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "reid_eval --method sift-keypoints failed (${rc}):\n${out}\n${err}")
+endif()
+file(READ ${WORK}/kp.json json)
+string(JSON r1 GET "${json}" 0 rank1)
+string(JSON ex GET "${json}" 0 extraction_ms_per_frame)
+string(JSON kp GET "${json}" 0 notes keypoints_per_frame)
+if(r1 LESS 0.6 OR NOT ex GREATER 0 OR kp LESS 20)
+  message(FATAL_ERROR "sift-keypoints: rank-1 ${r1} (expected >= 0.6 on four easy demo people), extraction "
+                      "${ex} ms, ${kp} keypoints a frame (expected >= 20)\n${out}")
+endif()
+expect_fail("keypoints with flann" "matches by brute force only" --dataset synth:easy --identities 2 --frames 1
+            --method sift-keypoints --matcher flann)
+
 execute_process(COMMAND ${REID_EVAL} --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "sps-sift-aj-nhf" OR NOT out MATCHES "synth:easy" OR NOT out MATCHES "caviar4reid"
    OR NOT out MATCHES "ucalgary")
