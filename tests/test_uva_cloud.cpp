@@ -32,8 +32,8 @@ fs::path uva() { return reid::test::data_dir() / "uva-cv2-person-turn"; }
 constexpr float kFx = 525.f, kFy = 525.f, kCx = 320.f, kCy = 240.f, kMetresPerUnit = 0.001f;
 
 struct Uva {
-  cv::Mat raw;        // CV_16UC1, millimetres as stored
-  reid::Image mask;   // thresholded at 127 (the mask is a JPEG)
+  cv::Mat raw;       // CV_16UC1, millimetres as stored
+  reid::Image mask;  // thresholded at 127 (the mask is a JPEG)
   reid::PinholeCamera camera;
 
   [[nodiscard]] reid::Frame<reid::KinectV1> frame() const {
@@ -96,8 +96,8 @@ TEST(UvaDepthCloud, PointsEqualTheHandComputedBackProjectionOfRawMillimetres) {
   // One point per masked pixel with a reading, in scan order.
   ASSERT_EQ(c.size(), pixels.size());
   // A few pixels by hand: the first, a quarter, the middle, three quarters and the last of them.
-  for (const std::size_t i : {std::size_t{0}, pixels.size() / 4, pixels.size() / 2, 3 * pixels.size() / 4,
-                              pixels.size() - 1}) {
+  for (const std::size_t i :
+       {std::size_t{0}, pixels.size() / 4, pixels.size() / 2, 3 * pixels.size() / 4, pixels.size() - 1}) {
     const Eigen::Vector3f e = by_hand(pixels[i]);
     SCOPED_TRACE(testing::Message() << "pixel (" << pixels[i].u << ", " << pixels[i].v << ") raw " << pixels[i].raw);
     EXPECT_NEAR(c.points[i].x(), e.x(), 1e-6f);

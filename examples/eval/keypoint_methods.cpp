@@ -48,17 +48,19 @@ struct KeypointMethod {
   }
 
   reid::eval::MethodResult evaluate(const std::vector<reid::datasets::Sequence>& seqs,
-                                    const reid::datasets::Protocol& p,
-                                    const std::vector<reid::datasets::Trial>& trials, const Options& o) const {
+                                    const reid::datasets::Protocol& p, const std::vector<reid::datasets::Trial>& trials,
+                                    const Options& o) const {
     if (o.flann)
       throw reid::Error(name, 0, "--matcher flann: this method matches by brute force only (use --matcher bruteforce)");
-    auto r = evaluate_trials(sigs, seqs, p, trials, [&](const reid::datasets::Trial&) { return pipeline.make_gallery(); });
+    auto r =
+        evaluate_trials(sigs, seqs, p, trials, [&](const reid::datasets::Trial&) { return pipeline.make_gallery(); });
     r.method = name;
     r.extraction_ms_per_frame = extracted ? extraction_ms / static_cast<double>(extracted) : 0.0;
     r.figures.emplace_back("frames_extracted", static_cast<double>(extracted));
     r.figures.emplace_back("frames_without_signature", static_cast<double>(failed));
     const std::size_t with = extracted - failed;
-    r.figures.emplace_back("keypoints_per_frame", with ? static_cast<double>(keypoints) / static_cast<double>(with) : 0.0);
+    r.figures.emplace_back("keypoints_per_frame",
+                           with ? static_cast<double>(keypoints) / static_cast<double>(with) : 0.0);
     r.figures.emplace_back("ratio", static_cast<double>(pipeline.matching.ratio));
     for (const auto& [status, count] : rejected)
       r.figures.emplace_back(std::string("rejected: ") + reid::to_string(status), static_cast<double>(count));

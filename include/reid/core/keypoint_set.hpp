@@ -63,7 +63,9 @@ class KeypointSet {
   [[nodiscard]] std::size_t size() const noexcept { return points_.size(); }
   [[nodiscard]] bool empty() const noexcept { return points_.empty(); }
   /// Row i; precondition i < size().
-  [[nodiscard]] const T* row(std::size_t i) const noexcept { return rows_.data() + i * static_cast<std::size_t>(dims_); }
+  [[nodiscard]] const T* row(std::size_t i) const noexcept {
+    return rows_.data() + i * static_cast<std::size_t>(dims_);
+  }
   /// Keypoint i; precondition i < size().
   [[nodiscard]] const FeaturePoint& point(std::size_t i) const noexcept { return points_[i]; }
   /// All rows, packed (size() * dims() elements).

@@ -77,7 +77,7 @@ class RatioTestGallery {
   using distance_type = Dist;
 
   struct Setting {
-    float ratio = 0.8f;                              ///< Lowe's threshold on nearest / second nearest
+    float ratio = 0.8f;                                 ///< Lowe's threshold on nearest / second nearest
     RatioPooling pooling = RatioPooling::kPerIdentity;  ///< what the two nearest are taken among
   };
 

@@ -45,12 +45,12 @@ struct SiftDetector {
 
   /// cv::SIFT::create's parameters (its defaults), and the region.
   struct Setting {
-    int max_keypoints = 0;            ///< strongest keypoints kept (cv::SIFT nfeatures; 0: all)
-    int octave_layers = 3;            ///< layers per octave
+    int max_keypoints = 0;             ///< strongest keypoints kept (cv::SIFT nfeatures; 0: all)
+    int octave_layers = 3;             ///< layers per octave
     double contrast_threshold = 0.04;  ///< weak-contrast rejection
-    double edge_threshold = 10.0;     ///< edge-like rejection
-    double sigma = 1.6;               ///< blur of the first octave
-    int margin = 16;                  ///< pixels around the mask's bounding box given to the detector
+    double edge_threshold = 10.0;      ///< edge-like rejection
+    double sigma = 1.6;                ///< blur of the first octave
+    int margin = 16;                   ///< pixels around the mask's bounding box given to the detector
   };
   Setting setting;
 
@@ -85,8 +85,8 @@ struct SiftDetector {
       const cv::Mat grey = cv_gray(mat_of(colour), colour.format, converted);
       std::vector<cv::KeyPoint> kps;
       cv::Mat desc;
-      cv::SIFT::create(setting.max_keypoints, setting.octave_layers, setting.contrast_threshold,
-                       setting.edge_threshold, setting.sigma)
+      cv::SIFT::create(setting.max_keypoints, setting.octave_layers, setting.contrast_threshold, setting.edge_threshold,
+                       setting.sigma)
           ->detectAndCompute(grey(roi), person, kps, desc);
       if (kps.empty() || desc.rows != static_cast<int>(kps.size()) || desc.cols != dims || desc.type() != CV_32F)
         return Status::kNoKeypoints;
