@@ -172,6 +172,38 @@ TEST(IntegralImage, OfAWhiteWindowIsExactAtEveryWidth) {
   }
 }
 
+TEST(GreySpan, Avx2CopyGivesThePortableGreyForEveryLayoutLengthAndOffset) {
+  // The run-time dispatch may pick the AVX2 grey conversion; it must give gray_from_rgb's bytes
+  // for every colour layout, for lengths around its 16-pixel step (the scalar tail) and for any
+  // start, and never write past out[n - 1].
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  SplitMix rng{11};
+  std::vector<std::uint8_t> src(4 * 200);
+  for (auto& v : src) v = static_cast<std::uint8_t>(rng.next() & 255);
+  src[0] = src[1] = src[2] = 255;  // extremes: the 16-bit pairs and 32-bit sums must not overflow
+  src[3] = src[4] = src[5] = 0;
+  const auto check = [&](auto portable, auto avx2, int ch) {
+    for (int n = 0; n <= 70; ++n)
+      for (int off = 0; off < 5; ++off) {
+        std::vector<std::uint8_t> a(static_cast<std::size_t>(n) + 8, 7), b(a);
+        portable(src.data() + off * ch, n, a.data());
+        avx2(src.data() + off * ch, n, b.data());
+        ASSERT_EQ(a, b) << "channels " << ch << " n " << n << " offset " << off;
+      }
+  };
+  check(reid::detail::grey_span_portable<3, 0, 1, 2>, reid::detail::grey_span_avx2<3, 0, 1, 2>, 3);
+  check(reid::detail::grey_span_portable<3, 2, 1, 0>, reid::detail::grey_span_avx2<3, 2, 1, 0>, 3);
+  check(reid::detail::grey_span_portable<4, 0, 1, 2>, reid::detail::grey_span_avx2<4, 0, 1, 2>, 4);
+  check(reid::detail::grey_span_portable<4, 2, 1, 0>, reid::detail::grey_span_avx2<4, 2, 1, 0>, 4);
+  std::vector<std::uint8_t> one(1);
+  reid::detail::grey_span_avx2<3, 2, 1, 0>(src.data(), 1, one.data());
+  EXPECT_EQ(one[0], reid::gray_from_rgb(src[2], src[1], src[0]));
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(HaarResponse, OfARampIsItsSlopeAlongAndZeroAcrossAtEverySize) {
   // grey = 3x + 2y + 10: dx = 3 and dy = 2 grey levels per pixel, exactly, at every side
   cv::Mat img(40, 40, CV_8UC1);

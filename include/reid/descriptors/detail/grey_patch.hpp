@@ -21,8 +21,12 @@
 #include <cstring>
 #include <vector>
 
-#include "reid/core/image_view.hpp"
 #include "reid/descriptors/detail/dispatch.hpp"
+#if REID_DISPATCH
+#include <immintrin.h>
+#endif
+
+#include "reid/core/image_view.hpp"
 #include "reid/descriptors/detail/gaussian.hpp"
 
 namespace reid::detail {
@@ -75,20 +79,53 @@ inline void load_grey_row(const ImageView& im, int y, int x0, int w, T* out, Bor
 }
 
 /// Grey values (reid::gray_from_rgb, exactly) of n pixels of format F whose first byte is at p.
-/// The colour layouts are deinterleaved by the vectoriser only with SSSE3 or better, so on
-/// x86-64 an AVX2 copy of the loop is chosen at run time when the CPU has it (the result is
-/// the same integer grey either way); elsewhere the portable loop runs.
+/// On x86-64 (GCC, Clang) an AVX2 copy is chosen at run time when the CPU has it: the same
+/// integer grey, 16 pixels per step (grey_span_avx2); elsewhere the portable loop runs.
 template <int Ch, int R, int G, int B>
 inline void grey_span_portable(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
   for (int k = 0; k < n; ++k, p += Ch) out[k] = gray_from_rgb(p[R], p[G], p[B]);
 }
 #if REID_DISPATCH
+/// Greys of pixels 0..3 and 4..7 at q as 8 x int32 (the step of grey_span_avx2).
+template <int Ch>
+__attribute__((target("avx2"), always_inline)) inline __m256i grey_8(const std::uint8_t* q, __m256i shuf_bg,
+                                                                    __m256i shuf_r, __m256i w_bg, __m256i w_r,
+                                                                    __m256i half) noexcept {
+  const __m256i v =
+      _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))),
+                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 4 * Ch)), 1);
+  const __m256i s = _mm256_add_epi32(_mm256_madd_epi16(_mm256_shuffle_epi8(v, shuf_bg), w_bg),
+                                     _mm256_madd_epi16(_mm256_shuffle_epi8(v, shuf_r), w_r));
+  return _mm256_srli_epi32(_mm256_add_epi32(s, half), 15);
+}
+/// The AVX2 copy of grey_span_portable (same values). Each 128-bit lane takes four pixels
+/// (12 or 16 bytes of one load); a byte shuffle spreads them into 16-bit words (b, g) and
+/// 32-bit words r, two multiply-adds of 16-bit pairs give b 3735 + g 19235 and r 9798 exactly
+/// in 32 bits, and the sum plus 2^14, shifted by 15, is gray_from_rgb. The loads never read
+/// past pixel n - 1 (a 3-channel step stops two pixels early, its last load reads 4 bytes
+/// beyond its 16 pixels); the rest goes through the scalar rule.
 template <int Ch, int R, int G, int B>
 __attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
-  for (int k = 0; k < n; ++k) {
-    const unsigned r = p[Ch * k + R], g = p[Ch * k + G], b = p[Ch * k + B];
-    out[k] = static_cast<std::uint8_t>((r * 9798u + g * 19235u + b * 3735u + (1u << 14)) >> 15);
+  static_assert(Ch == 3 || Ch == 4, "grey_span_avx2 is for 3- and 4-channel layouts");
+  constexpr char z = -1;  // shuffle index that writes 0
+  const __m128i bg = _mm_setr_epi8(B, z, G, z, B + Ch, z, G + Ch, z, B + 2 * Ch, z, G + 2 * Ch, z, B + 3 * Ch, z,
+                                   G + 3 * Ch, z);
+  const __m128i rr = _mm_setr_epi8(R, z, z, z, R + Ch, z, z, z, R + 2 * Ch, z, z, z, R + 3 * Ch, z, z, z);
+  const __m256i shuf_bg = _mm256_broadcastsi128_si256(bg), shuf_r = _mm256_broadcastsi128_si256(rr);
+  const __m256i w_bg = _mm256_set1_epi32(static_cast<int>((19235u << 16) | 3735u));  // words: b, g
+  const __m256i w_r = _mm256_set1_epi32(9798);
+  const __m256i half = _mm256_set1_epi32(1 << 14);
+  int k = 0;
+  constexpr int kStop = Ch == 3 ? 18 : 16;  // pixels that must remain for one step
+  for (; k + kStop <= n; k += 16) {
+    const std::uint8_t* q = p + static_cast<std::ptrdiff_t>(k) * Ch;
+    // words: pixels 0-3, 8-11 | 4-7, 12-15; the qword permute puts them in order
+    const __m256i w = _mm256_permute4x64_epi64(_mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half), grey_8<Ch>(q + 8 * Ch, shuf_bg, shuf_r, w_bg, w_r, half)), 0xD8);
+    const __m256i b = _mm256_packus_epi16(w, w);  // bytes 0-7 | 8-15 in each lane's low half
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k),
+                     _mm256_castsi256_si128(_mm256_permute4x64_epi64(b, 0x08)));
   }
+  for (p += static_cast<std::ptrdiff_t>(k) * Ch; k < n; ++k, p += Ch) out[k] = gray_from_rgb(p[R], p[G], p[B]);
 }
 template <int Ch, int R, int G, int B>
 inline void grey_span_of(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
