@@ -224,6 +224,45 @@ TEST(OrbWindowResize, EdgeAndOneColumnWindowsMatchOpenCvBitForBit) {
   }
 }
 
+TEST(OrbWindowResize, Avx2CopyGivesThePortableCopysPixelsUpToTheBuffersLastByte) {
+  // The run-time dispatch may pick the AVX2 passes (16-byte loads and a byte shuffle per eight
+  // output columns); they must give the portable pixels for every scale the Setting allows, any
+  // window, and a source buffer that ends exactly at its last pixel (no slack to read into).
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  Rng rng{19};
+  for (int t = 0; t < 300; ++t) {
+    const int w = 2 + static_cast<int>(rng.next() % 300), h = 2 + static_cast<int>(rng.next() % 120);
+    const float s = 1.05f + 0.85f * static_cast<float>(rng.next() % 1000) / 1000.f;  // (1, 1.9]
+    const int dw = std::max(1, static_cast<int>(std::lrintf(static_cast<float>(w) / s)));
+    const int dh = std::max(1, static_cast<int>(std::lrintf(static_cast<float>(h) / s)));
+    const int x0 = static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw));
+    const int y0 = static_cast<int>(rng.next() % static_cast<std::uint64_t>(dh));
+    const int x1 = x0 + static_cast<int>(rng.next() % static_cast<std::uint64_t>(dw - x0));
+    const int y1 = y0 + static_cast<int>(rng.next() % static_cast<std::uint64_t>(dh - y0));
+    int sx0, sx1, sy0, sy1;
+    reid::detail::source_span(x0, x1, w, dw, sx0, sx1);
+    reid::detail::source_span(y0, y1, h, dh, sy0, sy1);
+    reid::detail::LevelWindow in, a, b;
+    in.x0 = sx0;
+    in.y0 = sy0;
+    in.w = sx1 - sx0 + 1;
+    in.h = sy1 - sy0 + 1;
+    in.px.resize(static_cast<std::size_t>(in.w) * static_cast<std::size_t>(in.h));  // no slack
+    for (auto& v : in.px) v = static_cast<std::uint8_t>(t % 5 == 0 ? 255 : rng.next() & 255);
+    reid::detail::resize_window(in, w, h, dw, dh, x0, y0, x1 - x0 + 1, y1 - y0 + 1, a, false);
+    reid::detail::resize_window(in, w, h, dw, dh, x0, y0, x1 - x0 + 1, y1 - y0 + 1, b, true);
+    ASSERT_EQ(a.w, b.w);
+    ASSERT_EQ(a.h, b.h);
+    const std::size_t n = static_cast<std::size_t>(a.w) * static_cast<std::size_t>(a.h);
+    ASSERT_TRUE(std::equal(a.px.begin(), a.px.begin() + static_cast<std::ptrdiff_t>(n), b.px.begin()))
+        << w << "x" << h << " / " << s << " window " << x0 << "," << y0 << " .. " << x1 << "," << y1;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(Orb, RowsEqualOpenCvWholeImageOrbOnAProceduralImage) {
   const cv::Mat img = procedural_image(640, 480, 2026);
   const auto kps = spread_keypoints(img.cols, img.rows, 20, 7);

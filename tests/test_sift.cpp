@@ -258,6 +258,42 @@ TEST(GaussianBlur, Avx2CopyGivesThePortableCopysValuesBitForBit) {
 #endif
 }
 
+TEST(SiftHistogram, Avx2TrilinearWeightsGiveThePortableBinsAndWeightsBitForBit) {
+  // The histogram's bins and weights may come from the AVX2 copy; SIFT's rows must not depend on
+  // the CPU. Bins span the grid with its interpolation margin, orientations the whole circle
+  // (360 included) against orientations of the keypoint on both sides of 0.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  using reid::detail::sift::kChunk;
+  reid::test::SplitMix64 rng{29};
+  const auto uniform = [&](float lo, float hi) {
+    return lo + (hi - lo) * static_cast<float>(rng.next() % 1000001) / 1000000.f;
+  };
+  for (int t = 0; t < 40; ++t) {
+    const std::size_t count = 1 + rng.next() % kChunk;
+    std::vector<float> sr(count), sc(count), so(count), sm(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      sr[k] = uniform(-0.999f, 3.999f);
+      sc[k] = uniform(-0.999f, 3.999f);
+      so[k] = k % 7 == 0 ? 360.f : uniform(0.f, 360.f);
+      sm[k] = uniform(0.f, 50.f);
+    }
+    const float ori = t % 3 == 0 ? 0.f : uniform(0.f, 359.9f);
+    std::vector<std::int32_t> base_a(kChunk, -1), base_b(kChunk, -1);
+    std::vector<float> w_a(8 * kChunk, -1.f), w_b(8 * kChunk, -1.f);
+    reid::detail::sift::trilinear_weights_portable(sr.data(), sc.data(), so.data(), sm.data(), count, ori, 1.f / 45.f,
+                                                   base_a.data(), w_a.data());
+    reid::detail::sift::trilinear_weights_avx2(sr.data(), sc.data(), so.data(), sm.data(), count, ori, 1.f / 45.f,
+                                               base_b.data(), w_b.data());
+    ASSERT_EQ(base_a, base_b) << "t=" << t;
+    for (std::size_t i = 0; i < w_a.size(); ++i) ASSERT_EQ(w_a[i], w_b[i]) << "t=" << t << " weight " << i;
+    for (std::size_t k = 0; k < count; ++k) ASSERT_TRUE(base_a[k] >= 0 && base_a[k] < 6 * 6 * 10) << k;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(SiftMatchesOpenCv, OnAProceduralTextureAt640x480) {
   expect_rows_match_opencv(procedural_image(640, 480, 11), keypoints_inside(640, 480, 1), "procedural_640x480");
 }

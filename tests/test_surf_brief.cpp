@@ -172,6 +172,28 @@ TEST(IntegralImage, OfAWhiteWindowIsExactAtEveryWidth) {
   }
 }
 
+TEST(IntegralImage, Avx2RowCopyGivesThePortableSumsForEveryWidth) {
+  // The run-time dispatch may pick the AVX2 row prefix (sixteen pixels per step, 16-bit lanes):
+  // the same sums as the portable copy at every width around its step, white rows included.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  SplitMix rng{23};
+  for (int w = 0; w <= 80; ++w)
+    for (int t = 0; t < 3; ++t) {
+      std::vector<std::uint8_t> grey(static_cast<std::size_t>(w) + 1);
+      for (auto& g : grey) g = t == 0 ? 255 : static_cast<std::uint8_t>(rng.next() & 255);
+      std::vector<std::int32_t> up(static_cast<std::size_t>(w) + 1);
+      for (auto& u : up) u = static_cast<std::int32_t>(rng.next() % 1000000);
+      std::vector<std::int32_t> a(up.size() + 4, -1), b(a);
+      reid::detail::integral_row_portable(grey.data(), w, up.data(), a.data());
+      reid::detail::integral_row_avx2(grey.data(), w, up.data(), b.data());
+      ASSERT_EQ(a, b) << "width " << w << " pass " << t;
+    }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(GreySpan, Avx2CopyGivesThePortableGreyForEveryLayoutLengthAndOffset) {
   // The run-time dispatch may pick the AVX2 grey conversion; it must give gray_from_rgb's bytes
   // for every colour layout, for lengths around its 16-pixel step (the scalar tail) and for any

@@ -288,7 +288,7 @@ class Orb {
       if (pad == 0 && (w0.x0 < 0 || w0.y0 < 0 || w0.x0 + w0.w > image.width || w0.y0 + w0.h > image.height))
         continue;  // cannot happen (see above); the group stays "not described"
       const std::size_t crop = static_cast<std::size_t>(w0.w) * static_cast<std::size_t>(w0.h);
-      if (w0.px.size() < crop) w0.px.resize(crop);
+      if (w0.px.size() < crop + 16) w0.px.resize(crop + 16);  // slack for resize_window's 16-byte loads
       for (int y = 0; y < w0.h; ++y)
         detail::load_grey_row_u8(image, w0.y0 + y - pad, w0.x0 - pad, w0.w,
                                  w0.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w0.w), rule);

@@ -28,7 +28,11 @@
 
 #include "reid/core/image_view.hpp"
 #include "reid/core/keypoint.hpp"
+#include "reid/descriptors/detail/dispatch.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
+#if REID_DISPATCH
+#include <immintrin.h>
+#endif
 
 namespace reid::detail {
 
@@ -84,7 +88,7 @@ struct IntegralScratch {
 /// The running sum is a serial chain; with SSE2 it advances eight pixels per step: their prefix
 /// sums in 16-bit lanes (at most 8 x 255), widened to two 32-bit vectors, plus the carried total,
 /// so the chain is one add and one shuffle per eight pixels. Without SSE2, one pixel per step.
-inline void integral_row(const std::uint8_t* grey, int w, const std::int32_t* up, std::int32_t* dst) noexcept {
+inline void integral_row_portable(const std::uint8_t* grey, int w, const std::int32_t* up, std::int32_t* dst) noexcept {
   dst[0] = 0;
   int x = 0;
   std::int32_t run = 0;
@@ -112,6 +116,49 @@ inline void integral_row(const std::uint8_t* grey, int w, const std::int32_t* up
     run += grey[x];
     dst[x + 1] = up[x + 1] + run;
   }
+}
+
+#if REID_DISPATCH
+/// integral_row_portable compiled for AVX2 (the same exact integers), sixteen pixels per step:
+/// their prefix sums within each half of eight in 16-bit lanes (at most 8 x 255), widened to
+/// two vectors of eight 32-bit sums; the second half gets the first half's total and both the
+/// carried total, so the serial chain is one add per sixteen pixels.
+__attribute__((target("avx2"))) inline void integral_row_avx2(const std::uint8_t* grey, int w, const std::int32_t* up,
+                                                              std::int32_t* dst) noexcept {
+  dst[0] = 0;
+  int x = 0;
+  __m256i carry = _mm256_setzero_si256();
+  const __m256i last = _mm256_set1_epi32(7);
+  for (; x + 16 <= w; x += 16) {
+    __m256i v = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(grey + x)));
+    v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+    v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+    v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+    const __m256i lo = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(v));
+    __m256i hi = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(v, 1));
+    hi = _mm256_add_epi32(hi, _mm256_permutevar8x32_epi32(lo, last));
+    const __m256i total = _mm256_permutevar8x32_epi32(hi, last);
+    const __m256i u0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(up + x + 1));
+    const __m256i u1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(up + x + 9));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + x + 1), _mm256_add_epi32(_mm256_add_epi32(lo, carry), u0));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + x + 9), _mm256_add_epi32(_mm256_add_epi32(hi, carry), u1));
+    carry = _mm256_add_epi32(carry, total);
+  }
+  std::int32_t run = _mm256_cvtsi256_si32(carry);
+  for (; x < w; ++x) {
+    run += grey[x];
+    dst[x + 1] = up[x + 1] + run;
+  }
+}
+#endif
+
+/// One row of a summed-area table (integral_row_portable's values); the AVX2 copy runs when the
+/// CPU has it.
+inline void integral_row(const std::uint8_t* grey, int w, const std::int32_t* up, std::int32_t* dst) noexcept {
+#if REID_DISPATCH
+  if (cpu_has_avx2()) return integral_row_avx2(grey, w, up, dst);
+#endif
+  integral_row_portable(grey, w, up, dst);
 }
 
 /// The summed-area table of the image's grey values over `region` (inclusive bounds, image

@@ -159,9 +159,11 @@ REID_DISPATCH_INLINE void smooth_body(const LevelWindow& top, int cx, int cy, in
                               static_cast<std::ptrdiff_t>(cy - reach - kBlurMargin + y - top.y0) * stride +
                               (cx - reach - kBlurMargin - top.x0);
     float* t = tmp + static_cast<std::ptrdiff_t>(y) * kSmoothSide;
-    for (int x = 0; x < side; ++x) t[x] = fma(static_cast<float>(src[x]), g[0], 0.f);
+    float f[kSmoothSide + 2 * kBlurMargin];  // the row as floats once, not once per tap
+    for (int x = 0; x < side + 2 * kBlurMargin; ++x) f[x] = static_cast<float>(src[x]);
+    for (int x = 0; x < side; ++x) t[x] = fma(f[x], g[0], 0.f);
     for (int k = 1; k < 7; ++k)
-      for (int x = 0; x < side; ++x) t[x] = fma(static_cast<float>(src[x + k]), g[k], t[x]);
+      for (int x = 0; x < side; ++x) t[x] = fma(f[x + k], g[k], t[x]);
   }
   // column pass: centre first, then the symmetric pairs outwards
   float s[kSmoothSide];

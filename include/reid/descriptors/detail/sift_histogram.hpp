@@ -16,6 +16,7 @@
 #include <limits>
 #include <vector>
 
+#include "reid/descriptors/detail/dispatch.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/descriptors/detail/sift_scale_space.hpp"
 
@@ -68,6 +69,77 @@ inline void atan2_deg(const float* __restrict y, const float* __restrict x, floa
 [[nodiscard]] inline float mean_gradient(const float* weighted_mag, std::size_t count, float weight_sum) noexcept {
   const float sum = Eigen::Map<const Eigen::ArrayXf>(weighted_mag, static_cast<Eigen::Index>(count)).sum();
   return weight_sum > 0.f ? 0.5f * sum / weight_sum : 0.f;
+}
+
+/// Samples per chunk of the histogram update (describe): its bins and weights stay in L1.
+inline constexpr std::size_t kChunk = 128;
+
+/// The body of trilinear_weights (compiled into each copy).
+REID_DISPATCH_INLINE void trilinear_weights_body(const float* __restrict sr, const float* __restrict sc,
+                                                 const float* __restrict so, const float* __restrict sm,
+                                                 std::size_t count, float ori,
+                                                 float bins_per_deg, std::int32_t* __restrict base,
+                                                 float* __restrict w) noexcept {
+  constexpr int d = kCells, n = kBins;
+  constexpr int col = n + 2, row_stride = (d + 2) * col;
+  for (std::size_t k = 0; k < count; ++k) {
+    float rbin = sr[k], cbin = sc[k], obin = (so[k] - ori) * bins_per_deg;
+    // rbin + 1 can round up to d + 1 for rbin just below d; keep such a sample in the last
+    // cell (OpenCV would spill it into the neighbouring row of its histogram buffer)
+    const int r0 = std::min(static_cast<int>(rbin + 1.f) - 1, d - 1);
+    const int c0 = std::min(static_cast<int>(cbin + 1.f) - 1, d - 1);
+    int o0 = static_cast<int>(obin + static_cast<float>(n)) - n;
+    rbin -= static_cast<float>(r0);
+    cbin -= static_cast<float>(c0);
+    obin -= static_cast<float>(o0);
+    o0 += n & -static_cast<int>(o0 < 0);  // circular: branch-free, so the loop vectorises
+    o0 -= n & -static_cast<int>(o0 >= n);
+    const float mag = sm[k];
+    const float v_r1 = mag * rbin, v_r0 = mag - v_r1;
+    const float v_rc11 = v_r1 * cbin, v_rc10 = v_r1 - v_rc11;
+    const float v_rc01 = v_r0 * cbin, v_rc00 = v_r0 - v_rc01;
+    const float v_rco111 = v_rc11 * obin, v_rco110 = v_rc11 - v_rco111;
+    const float v_rco101 = v_rc10 * obin, v_rco100 = v_rc10 - v_rco101;
+    const float v_rco011 = v_rc01 * obin, v_rco010 = v_rc01 - v_rco011;
+    const float v_rco001 = v_rc00 * obin, v_rco000 = v_rc00 - v_rco001;
+    base[k] = (r0 + 1) * row_stride + (c0 + 1) * col + o0;
+    w[0 * kChunk + k] = v_rco000;
+    w[1 * kChunk + k] = v_rco001;
+    w[2 * kChunk + k] = v_rco010;
+    w[3 * kChunk + k] = v_rco011;
+    w[4 * kChunk + k] = v_rco100;
+    w[5 * kChunk + k] = v_rco101;
+    w[6 * kChunk + k] = v_rco110;
+    w[7 * kChunk + k] = v_rco111;
+  }
+}
+
+/// trilinear_weights for any target.
+inline void trilinear_weights_portable(const float* sr, const float* sc, const float* so, const float* sm,
+                                       std::size_t count, float ori, float bins_per_deg, std::int32_t* base,
+                                       float* w) noexcept {
+  trilinear_weights_body(sr, sc, so, sm, count, ori, bins_per_deg, base, w);
+}
+#if REID_DISPATCH
+/// trilinear_weights compiled for AVX2 (no FMA: the same operations in the same order, eight lanes).
+__attribute__((target("avx2"))) inline void trilinear_weights_avx2(const float* sr, const float* sc, const float* so,
+                                                                   const float* sm, std::size_t count, float ori,
+                                                                   float bins_per_deg, std::int32_t* base,
+                                                                   float* w) noexcept {
+  trilinear_weights_body(sr, sc, so, sm, count, ori, bins_per_deg, base, w);
+}
+#endif
+
+/// Trilinear interpolation of `count` (<= kChunk) samples (OpenCV's calcSIFTDescriptor): row and
+/// column bins sr, sc, orientations so (degrees), weighted magnitudes sm. On return
+/// base[k] is the histogram index of sample k's (r0, c0, o0) bin and w[j * kChunk + k] its weight
+/// for neighbour j = 4 dr + 2 dc + do. The AVX2 copy runs when the CPU has it (same values).
+inline void trilinear_weights(const float* sr, const float* sc, const float* so, const float* sm, std::size_t count,
+                              float ori, float bins_per_deg, std::int32_t* base, float* w) noexcept {
+#if REID_DISPATCH
+  if (cpu_has_avx2()) return trilinear_weights_avx2(sr, sc, so, sm, count, ori, bins_per_deg, base, w);
+#endif
+  trilinear_weights_portable(sr, sc, so, sm, count, ori, bins_per_deg, base, w);
 }
 
 /// OpenCV's descriptor math on a local octave patch. `patch` covers at least job.need
@@ -173,37 +245,26 @@ inline bool describe(const GreyPatch& patch, int oct_w, int oct_h, const Job& jo
   constexpr std::size_t pair_len = 2 * static_cast<std::size_t>(hist_len);
   float* hist_pair = sized(s.hist, pair_len);
   std::fill(hist_pair, hist_pair + pair_len, 0.f);
-  for (std::size_t k = 0; k < count; ++k) {
-    float* hist = hist_pair + (k & 1) * hist_len;
-    float rbin = sr[k], cbin = sc[k], obin = (so[k] - ori) * bins_per_deg;
-    const float mag = sw[k];
-    // rbin + 1 can round up to d + 1 for rbin just below d; keep such a sample in the last
-    // cell (OpenCV would spill it into the neighbouring row of its histogram buffer)
-    const int r0 = std::min(static_cast<int>(rbin + 1.f) - 1, d - 1);
-    const int c0 = std::min(static_cast<int>(cbin + 1.f) - 1, d - 1);
-    int o0 = static_cast<int>(obin + static_cast<float>(n)) - n;
-    rbin -= static_cast<float>(r0);
-    cbin -= static_cast<float>(c0);
-    obin -= static_cast<float>(o0);
-    if (o0 < 0) o0 += n;
-    if (o0 >= n) o0 -= n;
-    const float v_r1 = mag * rbin, v_r0 = mag - v_r1;
-    const float v_rc11 = v_r1 * cbin, v_rc10 = v_r1 - v_rc11;
-    const float v_rc01 = v_r0 * cbin, v_rc00 = v_r0 - v_rc01;
-    const float v_rco111 = v_rc11 * obin, v_rco110 = v_rc11 - v_rco111;
-    const float v_rco101 = v_rc10 * obin, v_rco100 = v_rc10 - v_rco101;
-    const float v_rco011 = v_rc01 * obin, v_rco010 = v_rc01 - v_rco011;
-    const float v_rco001 = v_rc00 * obin, v_rco000 = v_rc00 - v_rco001;
+  // The bins and eight weights of a chunk of samples first (vectorised, trilinear_weights), then
+  // their updates: four adds of adjacent orientation pairs per sample.
+  alignas(32) std::int32_t base[kChunk];
+  alignas(32) float w[8 * kChunk];
+  for (std::size_t k0 = 0; k0 < count; k0 += kChunk) {
+    const std::size_t m = std::min(count - k0, kChunk);
+    trilinear_weights(sr + k0, sc + k0, so + k0, sw + k0, m, ori, bins_per_deg, base, w);
     constexpr std::ptrdiff_t col = n + 2, row_stride = static_cast<std::ptrdiff_t>(d + 2) * col;
-    float* h = hist + (r0 + 1) * row_stride + (c0 + 1) * col + o0;
-    h[0] += v_rco000;
-    h[1] += v_rco001;
-    h[col] += v_rco010;
-    h[col + 1] += v_rco011;
-    h[row_stride] += v_rco100;
-    h[row_stride + 1] += v_rco101;
-    h[row_stride + col] += v_rco110;
-    h[row_stride + col + 1] += v_rco111;
+    for (std::size_t t = 0; t < m; ++t) {
+      float* h = hist_pair + ((k0 + t) & 1) * hist_len + base[t];
+      const float* v = w + t;
+      h[0] += v[0 * kChunk];
+      h[1] += v[1 * kChunk];
+      h[col] += v[2 * kChunk];
+      h[col + 1] += v[3 * kChunk];
+      h[row_stride] += v[4 * kChunk];
+      h[row_stride + 1] += v[5 * kChunk];
+      h[row_stride + col] += v[6 * kChunk];
+      h[row_stride + col + 1] += v[7 * kChunk];
+    }
   }
   float* hist = hist_pair;
   for (int i = 0; i < hist_len; ++i) hist[i] += hist_pair[hist_len + i];
