@@ -294,6 +294,32 @@ TEST(SiftHistogram, Avx2TrilinearWeightsGiveThePortableBinsAndWeightsBitForBit) 
 #endif
 }
 
+TEST(SiftHistogram, Avx2Atan2GivesThePortableAnglesBitForBit) {
+  // The samples' orientations may come from the AVX2 copy of the polynomial atan2; rows must not
+  // depend on the CPU. Every octant, the axes and signed zeros.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  reid::test::SplitMix64 rng{31};
+  std::vector<float> y(1000), x(1000), a(1000), b(1000);
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    y[k] = static_cast<float>(static_cast<int>(rng.next() % 1021) - 510) * 0.5f;
+    x[k] = static_cast<float>(static_cast<int>(rng.next() % 1021) - 510) * 0.5f;
+  }
+  y[0] = x[0] = 0.f;
+  y[1] = -0.f;
+  x[1] = -0.f;
+  y[2] = 0.f;
+  x[2] = -3.f;
+  for (const std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{13}, y.size()}) {
+    reid::detail::sift::atan2_deg_portable(y.data(), x.data(), a.data(), n);
+    reid::detail::sift::atan2_deg_avx2(y.data(), x.data(), b.data(), n);
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(a[k], b[k]) << "n " << n << " at " << k;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(SiftMatchesOpenCv, OnAProceduralTextureAt640x480) {
   expect_rows_match_opencv(procedural_image(640, 480, 11), keypoints_inside(640, 480, 1), "procedural_640x480");
 }

@@ -32,6 +32,7 @@
 #include "reid/core/assert.hpp"
 #include "reid/core/image_view.hpp"
 #include "reid/core/keypoint.hpp"
+#include "reid/descriptors/detail/dispatch.hpp"
 #include "reid/descriptors/detail/gaussian.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/descriptors/detail/integral_image.hpp"
@@ -116,6 +117,59 @@ inline std::vector<Pair> generate_pattern(int count, std::uint64_t seed = kSeed)
 inline const std::vector<Pair>& pattern() {
   static const std::vector<Pair> p = generate_pattern(kMaxBits);
   return p;
+}
+
+/// The first 512 pairs as columns (x1, y1, x2, y2), for the vectorised index pass of box_tests.
+struct PatternColumns {
+  alignas(32) std::int16_t x1[kMaxBits], y1[kMaxBits], x2[kMaxBits], y2[kMaxBits];
+};
+inline const PatternColumns& pattern_columns() {
+  static const PatternColumns c = [] {
+    PatternColumns t{};
+    const std::vector<Pair>& p = pattern();
+    for (std::size_t i = 0; i < static_cast<std::size_t>(kMaxBits); ++i) {
+      t.x1[i] = p[i].x1;
+      t.y1[i] = p[i].y1;
+      t.x2[i] = p[i].x2;
+      t.y2[i] = p[i].y2;
+    }
+    return t;
+  }();
+  return c;
+}
+
+/// The body of box_indices (compiled into each copy).
+REID_DISPATCH_INLINE void box_indices_body(const PatternColumns& c, int bits, float step, std::int32_t stride,
+                                           std::int32_t* __restrict ia, std::int32_t* __restrict ib) noexcept {
+  const auto off = [step](int q) { return detail::round_to_int(static_cast<float>(q) * step); };
+  for (int i = 0; i < bits; ++i) {
+    ia[i] = off(c.y1[i]) * stride + off(c.x1[i]);
+    ib[i] = off(c.y2[i]) * stride + off(c.x2[i]);
+  }
+}
+/// box_indices for any target.
+inline void box_indices_portable(const PatternColumns& c, int bits, float step, std::int32_t stride, std::int32_t* ia,
+                                 std::int32_t* ib) noexcept {
+  box_indices_body(c, bits, step, stride, ia, ib);
+}
+#if REID_DISPATCH
+/// box_indices compiled for AVX2 (the same integers; 32-bit multiplies eight lanes wide).
+__attribute__((target("avx2"))) inline void box_indices_avx2(const PatternColumns& c, int bits, float step,
+                                                             std::int32_t stride, std::int32_t* ia,
+                                                             std::int32_t* ib) noexcept {
+  box_indices_body(c, bits, step, stride, ia, ib);
+}
+#endif
+/// Table offsets (relative to the keypoint's box corner) of the first `bits` test pairs: the
+/// pattern scaled by `step` image pixels per 1/16 patch pixel and rounded half away from zero,
+/// row offset times the table's row stride plus column offset. The AVX2 copy runs when the CPU
+/// has it (same values).
+inline void box_indices(int bits, float step, std::int32_t stride, std::int32_t* ia, std::int32_t* ib) noexcept {
+  const PatternColumns& c = pattern_columns();
+#if REID_DISPATCH
+  if (cpu_has_avx2()) return box_indices_avx2(c, bits, step, stride, ia, ib);
+#endif
+  box_indices_portable(c, bits, step, stride, ia, ib);
 }
 
 /// What compute needs to know of one keypoint before reading pixels.
@@ -277,25 +331,20 @@ struct Brief {
   /// centre + round(k q / 16)), then each box sum as four reads at fixed corner offsets.
   bool box_tests(const detail::IntegralImage& ii, const detail::brief::Plan& p, std::uint8_t* row) const {
     std::fill(row, row + dims, std::uint8_t{0});
-    const std::vector<detail::brief::Pair>& pat = detail::brief::pattern();
     const float step = p.k / static_cast<float>(detail::brief::kSubpixel);
-    const auto off = [&](int q) { return detail::round_to_int(static_cast<float>(q) * step); };
     const int h = p.box_half;
-    const std::ptrdiff_t S = static_cast<std::ptrdiff_t>(ii.width) + 1;
+    // table entries < kMaxIntegralArea + width + height + 1: 32-bit offsets
+    const auto S = static_cast<std::int32_t>(ii.width + 1);
     // box [x - h, x + h + 1) x [y - h, y + h + 1): top-left table entry and the other corners
     const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(p.cy - h - ii.y0) * S + (p.cx - h - ii.x0);
     const std::ptrdiff_t right = 2 * h + 1, down = right * S, diag = right + down;
-    std::ptrdiff_t idx[2 * Bits];
+    alignas(32) std::int32_t ia[Bits], ib[Bits];
+    detail::brief::box_indices(Bits, step, S, ia, ib);
+    const std::int32_t* T = ii.table + base;
+    const auto sum = [&](std::int32_t i) { return T[i + diag] - T[i + right] - T[i + down] + T[i]; };
+    std::int32_t mn = sum(ia[0]), mx = mn;
     for (int i = 0; i < Bits; ++i) {
-      const detail::brief::Pair& t = pat[static_cast<std::size_t>(i)];
-      idx[2 * i] = base + static_cast<std::ptrdiff_t>(off(t.y1)) * S + off(t.x1);
-      idx[2 * i + 1] = base + static_cast<std::ptrdiff_t>(off(t.y2)) * S + off(t.x2);
-    }
-    const std::int32_t* T = ii.table;
-    const auto sum = [&](std::ptrdiff_t i) { return T[i + diag] - T[i + right] - T[i + down] + T[i]; };
-    std::int32_t mn = sum(idx[0]), mx = mn;
-    for (int i = 0; i < Bits; ++i) {
-      const std::int32_t a = sum(idx[2 * i]), b = sum(idx[2 * i + 1]);
+      const std::int32_t a = sum(ia[i]), b = sum(ib[i]);
       mn = std::min(mn, std::min(a, b));
       mx = std::max(mx, std::max(a, b));
       row[i >> 3] = static_cast<std::uint8_t>(row[i >> 3] | ((a < b ? 1u : 0u) << (i & 7)));

@@ -321,6 +321,8 @@ inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, i
     resize_passes_avx2(q);
     return;
   }
+#else
+  (void)allow_avx2;
 #endif
   resize_passes_portable(q);
 }

@@ -41,8 +41,8 @@ struct HistogramScratch {
 /// with the default -ftrapping-math GCC will not vectorise float comparisons that pick a
 /// value, and this loop runs once per descriptor sample. A signed zero picks the same angle
 /// either way, and 360 is folded by the caller's circular binning, as OpenCV's is.
-inline void atan2_deg(const float* __restrict y, const float* __restrict x, float* __restrict out,
-                      std::size_t count) noexcept {
+REID_DISPATCH_INLINE void atan2_deg_body(const float* __restrict y, const float* __restrict x, float* __restrict out,
+                                         std::size_t count) noexcept {
   for (std::size_t k = 0; k < count; ++k) {
     const float ax = std::fabs(x[k]), ay = std::fabs(y[k]);
     const auto bit = [](std::int32_t v) {
@@ -59,6 +59,27 @@ inline void atan2_deg(const float* __restrict y, const float* __restrict x, floa
     a += y_neg * (360.f - 2.f * a);  // y < 0: 360 - a
     out[k] = a;
   }
+}
+
+/// atan2_deg_body for any target.
+inline void atan2_deg_portable(const float* y, const float* x, float* out, std::size_t count) noexcept {
+  atan2_deg_body(y, x, out, count);
+}
+#if REID_DISPATCH
+/// atan2_deg_body compiled for AVX2 (no FMA: the same operations in the same order, eight lanes).
+__attribute__((target("avx2"))) inline void atan2_deg_avx2(const float* y, const float* x, float* out,
+                                                           std::size_t count) noexcept {
+  atan2_deg_body(y, x, out, count);
+}
+#endif
+
+/// out[k] = atan2(y[k], x[k]) in degrees (atan2_deg_body); the AVX2 copy runs when the CPU has it
+/// (same values).
+inline void atan2_deg(const float* y, const float* x, float* out, std::size_t count) noexcept {
+#if REID_DISPATCH
+  if (cpu_has_avx2()) return atan2_deg_avx2(y, x, out, count);
+#endif
+  atan2_deg_portable(y, x, out, count);
 }
 
 /// Mean gradient magnitude below which a patch counts as featureless (see
