@@ -194,6 +194,25 @@ TEST(IntegralImage, Avx2RowCopyGivesThePortableSumsForEveryWidth) {
 #endif
 }
 
+TEST(BriefBits, Avx2BoxIndicesEqualThePortableOnesAtEveryScale) {
+  // The test points' table offsets may come from the AVX2 copy; BRIEF's rows must not depend on
+  // the CPU. Patch scales from the smallest (k = 1/24) to large, table strides small and large.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  const auto& c = reid::detail::brief::pattern_columns();
+  for (const float k : {1.f / 24.f, 0.37f, 1.f, 1.75f, 3.3f, 17.f, 150.f})
+    for (const std::int32_t stride : {3, 101, 2049}) {
+      std::vector<std::int32_t> a1(512), b1(512), a2(512), b2(512);
+      reid::detail::brief::box_indices_portable(c, 512, k / 16.f, stride, a1.data(), b1.data());
+      reid::detail::brief::box_indices_avx2(c, 512, k / 16.f, stride, a2.data(), b2.data());
+      ASSERT_EQ(a1, a2) << "k " << k << " stride " << stride;
+      ASSERT_EQ(b1, b2) << "k " << k << " stride " << stride;
+    }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(GreySpan, Avx2CopyGivesThePortableGreyForEveryLayoutLengthAndOffset) {
   // The run-time dispatch may pick the AVX2 grey conversion; it must give gray_from_rgb's bytes
   // for every colour layout, for lengths around its 16-pixel step (the scalar tail) and for any

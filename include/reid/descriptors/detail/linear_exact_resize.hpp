@@ -185,7 +185,26 @@ __attribute__((target("avx2"))) inline void resize_passes_avx2(const ResizePlan&
       }
     resize_row_scalar(q, p, h, 8 * g, q.udw);
   }
-  resize_vertical(q, true);
+  // Vertical: resize_vertical's rule eight columns per step over the padded width (hstride, a
+  // multiple of 8; see resize_vertical for where the extra columns go), so there is no tail.
+  const __m256i cap = _mm256_set1_epi32(255);
+  const __m256 bias = _mm256_set1_ps(32768.f), inv = _mm256_set1_ps(1.f / 65536.f);
+  const float* rows = s.rows.data();
+  for (int y = 0; y < q.dh; ++y) {
+    const LinearTap t = q.ty[y];
+    const float* a = rows + static_cast<std::size_t>(t.i0 - q.r_lo) * q.hstride;
+    const float* b = rows + static_cast<std::size_t>(t.i1 - q.r_lo) * q.hstride;
+    const __m256 d0 = _mm256_set1_ps(static_cast<float>(t.c0)), d1 = _mm256_set1_ps(static_cast<float>(t.c1));
+    std::uint8_t* o = q.dst->px.data() + static_cast<std::size_t>(y) * q.udw;
+    for (std::size_t x = 0; x < q.hstride; x += 8) {
+      // a d0 + b d1 + 2^15 as separate roundings (exact: integers below 2^24), then the shift
+      const __m256 v = _mm256_add_ps(
+          _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a + x), d0), _mm256_mul_ps(_mm256_loadu_ps(b + x), d1)), bias);
+      const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(v, inv)), cap);
+      const __m128i w = _mm_packus_epi32(_mm256_castsi256_si128(i), _mm256_extracti128_si256(i, 1));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(o + x), _mm_packus_epi16(w, w));
+    }
+  }
 }
 #endif
 
