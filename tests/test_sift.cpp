@@ -258,6 +258,68 @@ TEST(GaussianBlur, Avx2CopyGivesThePortableCopysValuesBitForBit) {
 #endif
 }
 
+TEST(SiftHistogram, Avx2TrilinearWeightsGiveThePortableBinsAndWeightsBitForBit) {
+  // The histogram's bins and weights may come from the AVX2 copy; SIFT's rows must not depend on
+  // the CPU. Bins span the grid with its interpolation margin, orientations the whole circle
+  // (360 included) against orientations of the keypoint on both sides of 0.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  using reid::detail::sift::kChunk;
+  reid::test::SplitMix64 rng{29};
+  const auto uniform = [&](float lo, float hi) {
+    return lo + (hi - lo) * static_cast<float>(rng.next() % 1000001) / 1000000.f;
+  };
+  for (int t = 0; t < 40; ++t) {
+    const std::size_t count = 1 + rng.next() % kChunk;
+    std::vector<float> sr(count), sc(count), so(count), sm(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      sr[k] = uniform(-0.999f, 3.999f);
+      sc[k] = uniform(-0.999f, 3.999f);
+      so[k] = k % 7 == 0 ? 360.f : uniform(0.f, 360.f);
+      sm[k] = uniform(0.f, 50.f);
+    }
+    const float ori = t % 3 == 0 ? 0.f : uniform(0.f, 359.9f);
+    std::vector<std::int32_t> base_a(kChunk, -1), base_b(kChunk, -1);
+    std::vector<float> w_a(8 * kChunk, -1.f), w_b(8 * kChunk, -1.f);
+    reid::detail::sift::trilinear_weights_portable(sr.data(), sc.data(), so.data(), sm.data(), count, ori, 1.f / 45.f,
+                                                   base_a.data(), w_a.data());
+    reid::detail::sift::trilinear_weights_avx2(sr.data(), sc.data(), so.data(), sm.data(), count, ori, 1.f / 45.f,
+                                               base_b.data(), w_b.data());
+    ASSERT_EQ(base_a, base_b) << "t=" << t;
+    for (std::size_t i = 0; i < w_a.size(); ++i) ASSERT_EQ(w_a[i], w_b[i]) << "t=" << t << " weight " << i;
+    for (std::size_t k = 0; k < count; ++k) ASSERT_TRUE(base_a[k] >= 0 && base_a[k] < 6 * 6 * 10) << k;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
+TEST(SiftHistogram, Avx2Atan2GivesThePortableAnglesBitForBit) {
+  // The samples' orientations may come from the AVX2 copy of the polynomial atan2; rows must not
+  // depend on the CPU. Every octant, the axes and signed zeros.
+#if REID_DISPATCH
+  if (!reid::detail::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  reid::test::SplitMix64 rng{31};
+  std::vector<float> y(1000), x(1000), a(1000), b(1000);
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    y[k] = static_cast<float>(static_cast<int>(rng.next() % 1021) - 510) * 0.5f;
+    x[k] = static_cast<float>(static_cast<int>(rng.next() % 1021) - 510) * 0.5f;
+  }
+  y[0] = x[0] = 0.f;
+  y[1] = -0.f;
+  x[1] = -0.f;
+  y[2] = 0.f;
+  x[2] = -3.f;
+  for (const std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{13}, y.size()}) {
+    reid::detail::sift::atan2_deg_portable(y.data(), x.data(), a.data(), n);
+    reid::detail::sift::atan2_deg_avx2(y.data(), x.data(), b.data(), n);
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(a[k], b[k]) << "n " << n << " at " << k;
+  }
+#else
+  GTEST_SKIP() << "no run-time dispatch on this compiler/target";
+#endif
+}
+
 TEST(SiftMatchesOpenCv, OnAProceduralTextureAt640x480) {
   expect_rows_match_opencv(procedural_image(640, 480, 11), keypoints_inside(640, 480, 1), "procedural_640x480");
 }
