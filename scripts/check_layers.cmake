@@ -16,12 +16,15 @@ set(reid_layer_ranks
     pcm=1 registration=1 search=1 stream=1
     opencv=2 flann=2 pcl=2
     io=3 synth=3 datasets=3
+    bench=4
     umbrella=4)
+# bench/ (the Google Benchmark fixture of any pipeline) sits above everything it measures; no umbrella
+# includes it, so only the benchmark programs pull in Google Benchmark.
 # Adapters are independent of each other (reid::flann must not need OpenCV).
 set(reid_layer_adapters opencv flann pcl)
 # Third-party include prefixes that only their adapter (and the umbrellas) may include. Eigen and the
 # standard library (and the system's C headers) are open to every layer.
-set(reid_layer_third_party opencv2=opencv opencv=opencv flann=flann pcl=pcl vtk=pcl boost=pcl lz4=flann)
+set(reid_layer_third_party opencv2=opencv opencv=opencv flann=flann pcl=pcl vtk=pcl boost=pcl lz4=flann benchmark=bench)
 # -----------------------------------------------------------------------------------------------------
 
 if(NOT ROOT OR NOT IS_DIRECTORY "${ROOT}/reid")
