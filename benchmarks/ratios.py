@@ -5,8 +5,14 @@ Markdown table of every <stage>/<impl>/<size> benchmark with its time and the ra
 reference implementation (opencv, pcl, flann-*, or reid-bruteforce for matching) to ours.
 
   benchmarks/ratios.py bench_extract.json bench_matching.json
+
+With --configs, the JSON of the benchmark matrix (examples/bench_configs) instead becomes one table of
+configurations sorted by any column, with a Pareto plot (configs_table.py beside this script):
+
+  benchmarks/ratios.py --configs matrix.json --sort rank1 --pareto pareto.png
 """
 import json
+import os
 import sys
 from collections import defaultdict
 
@@ -31,6 +37,10 @@ def to_ms(t, unit):
 
 
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--configs":
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import configs_table
+        return configs_table.main(sys.argv[2:])
     rows = load(sys.argv[1:])
     groups = defaultdict(dict)  # (stage, size) -> impl -> ms
     order = []
