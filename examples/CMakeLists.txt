@@ -22,7 +22,8 @@ target_link_libraries(custom_descriptor PRIVATE reid::reid reid_warnings)
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND TARGET reid::opencv AND TARGET reid::flann)
   add_executable(bench_configs bench_configs.cpp bench/bench_configs_sift.cpp bench/bench_configs_surf.cpp
-                               bench/bench_configs_binary.cpp bench/bench_configs_custom.cpp bench/bench_configs_3d.cpp)
+                               bench/bench_configs_binary.cpp bench/bench_configs_freak.cpp
+                               bench/bench_configs_custom.cpp bench/bench_configs_3d.cpp)
   target_link_libraries(bench_configs PRIVATE reid::opencv reid::flann reid_warnings benchmark::benchmark)
   target_include_directories(bench_configs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   # The unit that replaces operator new (support/allocation_counter.hpp), as in tests/CMakeLists.txt.

@@ -141,6 +141,7 @@ int main(int argc, char** argv) {
   bench_configs::register_sift(o);
   bench_configs::register_surf(o);
   bench_configs::register_binary(o);
+  bench_configs::register_freak(o);
   bench_configs::register_custom(o);
   bench_configs::register_3d(o);
   benchmark::AddCustomContext("reid_data", args.data);

@@ -148,6 +148,9 @@ reid::bench::Options<JS> with(std::shared_ptr<const reid::bench::Data<JS>> d, st
   return o;
 }
 
+// The one-line registration compiles at namespace scope (never run here: it would render the demo).
+REID_BENCH_PIPELINE("macro-registered", Colour);
+
 TEST(BenchFixture, CountersGiveTheKnownRankOneAndSignatureSize) {
   reid::bench::register_pipeline<Colour>("known", with<Colour>(two_people(false)));
   const auto runs = run("^(extract|match|aggregate)/known(/|$)");

@@ -79,7 +79,8 @@ void register_descriptor(const std::string& name, const Options& o, const Tweak&
 // One per translation unit (bench_configs_<family>.cpp).
 void register_sift(const Options& o);
 void register_surf(const Options& o);
-void register_binary(const Options& o);  // BRIEF, ORB, FREAK
+void register_binary(const Options& o);  // BRIEF, ORB
+void register_freak(const Options& o);
 void register_custom(const Options& o);  // examples/custom_descriptor.hpp
 void register_3d(const Options& o);      // FPFH, SHOT
 
