@@ -10,7 +10,8 @@ aggregate/ benchmarks, sorted by any column; and a Pareto plot of accuracy again
 Times are Google Benchmark's cpu_time (--clock real for wall time). Columns: extract_ms (per frame), match_ms (per probe, at the largest gallery measured), aggregate_us
 (per probe sequence), joints (described per frame), bytes (per signature), allocs (per frame, when
 counted), rank1 / nauc (sequence decisions by the aggregator), rank1_frame / nauc_frame (single
-frames). `pareto` marks the configurations no other beats on both rank1 and extract_ms. Skipped
+frames). `pareto` marks the configurations no other beats on both accuracy (--accuracy, default rank1) and
+extract_ms. Skipped
 configurations are listed below the table with their reason. Accuracy columns sort best first,
 the others smallest first, unless --ascending / --descending says otherwise.
 
@@ -72,12 +73,12 @@ def load(paths, clock="cpu_time"):
     return list(rows.values()), skipped
 
 
-def mark_pareto(rows):
-    pts = [r for r in rows if r.get("extract_ms") is not None and r.get("rank1") is not None]
+def mark_pareto(rows, acc="rank1"):
+    pts = [r for r in rows if r.get("extract_ms") is not None and r.get(acc) is not None]
     for r in pts:
         r["pareto"] = not any(
-            o is not r and o["extract_ms"] <= r["extract_ms"] and o["rank1"] >= r["rank1"] and
-            (o["extract_ms"] < r["extract_ms"] or o["rank1"] > r["rank1"]) for o in pts)
+            o is not r and o["extract_ms"] <= r["extract_ms"] and o[acc] >= r[acc] and
+            (o["extract_ms"] < r["extract_ms"] or o[acc] > r[acc]) for o in pts)
     return pts
 
 
@@ -111,7 +112,7 @@ def print_table(rows, sort, ascending):
         print("| " + " | ".join(fmt(c, r.get(c)) for c in cols) + " |")
 
 
-def svg_plot(pts, path):
+def svg_plot(pts, path, acc):
     w, h, m = 900, 600, 70
     xs = [p["extract_ms"] for p in pts]
     x0, x1 = min(xs) * 0.9, max(xs) * 1.1
@@ -124,7 +125,7 @@ def svg_plot(pts, path):
            f'<line x1="{m}" y1="{h - m}" x2="{w - m}" y2="{h - m}" stroke="black"/>',
            f'<line x1="{m}" y1="{m}" x2="{m}" y2="{h - m}" stroke="black"/>',
            f'<text x="{w / 2}" y="{h - 25}" text-anchor="middle">extraction time per frame (ms, log scale)</text>',
-           f'<text x="20" y="{h / 2}" transform="rotate(-90 20 {h / 2})" text-anchor="middle">rank-1 (%)</text>']
+           f'<text x="20" y="{h / 2}" transform="rotate(-90 20 {h / 2})" text-anchor="middle">{acc} (%)</text>']
     for t in range(0, 101, 20):
         out.append(f'<text x="{m - 8}" y="{Y(t / 100) + 4}" text-anchor="end">{t}</text>')
     e = math.floor(lx0)
@@ -137,18 +138,18 @@ def svg_plot(pts, path):
     front = sorted((p for p in pts if p.get("pareto")), key=lambda p: p["extract_ms"])
     if len(front) > 1:
         out.append('<polyline fill="none" stroke="#c33" points="' +
-                   " ".join(f"{X(p['extract_ms']):.1f},{Y(p['rank1']):.1f}" for p in front) + '"/>')
+                   " ".join(f"{X(p['extract_ms']):.1f},{Y(p[acc]):.1f}" for p in front) + '"/>')
     for p in pts:
         c = "#c33" if p.get("pareto") else "#36c"
-        out.append(f'<circle cx="{X(p["extract_ms"]):.1f}" cy="{Y(p["rank1"]):.1f}" r="4" fill="{c}"/>')
+        out.append(f'<circle cx="{X(p["extract_ms"]):.1f}" cy="{Y(p[acc]):.1f}" r="4" fill="{c}"/>')
         if p.get("pareto"):
-            out.append(f'<text x="{X(p["extract_ms"]) + 6:.1f}" y="{Y(p["rank1"]) - 6:.1f}">{p["config"]}</text>')
+            out.append(f'<text x="{X(p["extract_ms"]) + 6:.1f}" y="{Y(p[acc]) - 6:.1f}">{p["config"]}</text>')
     out.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(out) + "\n")
 
 
-def pareto_plot(pts, path, title):
+def pareto_plot(pts, path, title, acc):
     if not pts:
         print("configs_table: no configuration with both rank1 and extract_ms: no plot", file=sys.stderr)
         return
@@ -158,21 +159,21 @@ def pareto_plot(pts, path, title):
         import matplotlib.pyplot as plt
     except ImportError:
         svg = os.path.splitext(path)[0] + ".svg"
-        svg_plot(pts, svg)
+        svg_plot(pts, svg, acc)
         print(f"configs_table: matplotlib is not installed (Debian: sudo apt-get install python3-matplotlib), "
               f"so no PNG; wrote the plot as SVG to {svg}", file=sys.stderr)
         return
     fig, ax = plt.subplots(figsize=(9, 6))
     for p in pts:
-        ax.scatter(p["extract_ms"], 100 * p["rank1"], color="C3" if p.get("pareto") else "C0", s=18)
+        ax.scatter(p["extract_ms"], 100 * p[acc], color="C3" if p.get("pareto") else "C0", s=18)
     front = sorted((p for p in pts if p.get("pareto")), key=lambda p: p["extract_ms"])
-    ax.plot([p["extract_ms"] for p in front], [100 * p["rank1"] for p in front], color="C3", lw=1)
+    ax.plot([p["extract_ms"] for p in front], [100 * p[acc] for p in front], color="C3", lw=1)
     for p in front:
-        ax.annotate(p["config"], (p["extract_ms"], 100 * p["rank1"]), fontsize=7, xytext=(4, 4),
+        ax.annotate(p["config"], (p["extract_ms"], 100 * p[acc]), fontsize=7, xytext=(4, 4),
                     textcoords="offset points")
     ax.set_xscale("log")
     ax.set_xlabel("extraction time per frame (ms)")
-    ax.set_ylabel("rank-1 (%)")
+    ax.set_ylabel(f"{acc} (%)")
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -189,12 +190,14 @@ def main(argv=None):
     ap.add_argument("--pareto", metavar="PNG")
     ap.add_argument("--clock", choices=("cpu", "real"), default="cpu",
                     help="times from cpu_time (default: steadier on a shared machine) or real_time")
-    ap.add_argument("--title", default="reid configurations: rank-1 against extraction time")
+    ap.add_argument("--accuracy", choices=sorted(HIGHER_IS_BETTER), default="rank1",
+                    help="the accuracy column of the Pareto front and plot (default rank1)")
+    ap.add_argument("--title", default="reid configurations: accuracy against extraction time")
     a = ap.parse_args(argv)
     rows, skipped = load(a.json, a.clock + "_time")
     if not rows and not skipped:
         sys.exit("configs_table: no extract/, match/ or aggregate/ benchmarks in " + ", ".join(a.json))
-    pts = mark_pareto(rows)
+    pts = mark_pareto(rows, a.accuracy)
     print_table(rows, a.sort, a.ascending)
     if skipped:
         print()
@@ -202,7 +205,7 @@ def main(argv=None):
         for n, why in sorted(skipped.items()):
             print(f"- {n}: {why}")
     if a.pareto:
-        pareto_plot(pts, a.pareto, a.title)
+        pareto_plot(pts, a.pareto, a.title, a.accuracy)
 
 
 if __name__ == "__main__":
