@@ -18,6 +18,7 @@
 // the replaced operator new of tests/support/allocation_counter.hpp, installed below.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -82,6 +83,17 @@ Args parse(int& argc, char** argv) {
   }
   argc = out;
   argv[argc] = nullptr;
+  // Check --data now (it is read lazily, on the first benchmark that runs).
+  const auto colon = a.data.find(':');
+  const std::string kind = a.data.substr(0, colon);
+  bool known = colon != std::string::npos && colon + 1 < a.data.size();
+  if (known && kind == "synth")
+    known = a.data == "synth:easy" || a.data == "synth:hard";
+  else if (known)
+    known = std::any_of(reid_eval::kind_list().begin(), reid_eval::kind_list().end(),
+                        [&](const auto& k) { return k.kind == kind; });
+  if (!known)
+    usage("unknown data '" + a.data + "' (synth:easy, synth:hard or KIND:PATH with a kind of reid_eval --help)");
   return a;
 }
 
