@@ -15,7 +15,7 @@ extract_ms. Skipped
 configurations are listed below the table with their reason. Accuracy columns sort best first,
 the others smallest first, unless --ascending / --descending says otherwise.
 
-The PNG needs matplotlib (Debian: python3-matplotlib); without it the plot is written as SVG beside
+The PNG needs matplotlib or Pillow (Debian: python3-pil, which scripts/reid.sh installs); without either the plot is written as SVG beside
 the requested path and the script says so.
 """
 import argparse
@@ -149,6 +149,55 @@ def svg_plot(pts, path, acc):
         f.write("\n".join(out) + "\n")
 
 
+def png_plot(pts, path, title, acc):
+    """The plot of svg_plot as a PNG, drawn with Pillow (Debian: python3-pil, a small package)."""
+    from PIL import Image, ImageDraw, ImageFont
+    import math
+    w, h, m = 900, 600, 70
+    xs = [p["extract_ms"] for p in pts]
+    x0, x1 = min(xs) * 0.9, max(xs) * 1.1
+    lx0, lx1 = math.log10(x0), math.log10(x1)
+    if lx1 <= lx0:
+        lx1 = lx0 + 1.0
+    X = lambda v: m + (math.log10(v) - lx0) / (lx1 - lx0) * (w - 2 * m)
+    Y = lambda v: h - m - v * (h - 2 * m)
+    img = Image.new("RGB", (w, h), "white")
+    d = ImageDraw.Draw(img)
+    font = ImageFont.load_default()
+    def text(x, y, s, anchor="l"):
+        tw = d.textlength(s, font=font)
+        dx = {"l": 0, "m": -tw / 2, "r": -tw}[anchor]
+        d.text((x + dx, y - 5), s, fill="black", font=font)
+    d.line([(m, h - m), (w - m, h - m)], fill="black")
+    d.line([(m, m), (m, h - m)], fill="black")
+    text(w / 2, 20, title, "m")
+    text(w / 2, h - 25, "extraction time per frame (ms, log scale)", "m")
+    label = Image.new("RGB", (int(d.textlength(f"{acc} (%)", font=font)) + 4, 14), "white")
+    ImageDraw.Draw(label).text((2, 1), f"{acc} (%)", fill="black", font=font)
+    img.paste(label.rotate(90, expand=True), (14, int(h / 2 - label.width / 2)))
+    for t in range(0, 101, 20):
+        text(m - 8, Y(t / 100), str(t), "r")
+        d.line([(m - 4, Y(t / 100)), (m, Y(t / 100))], fill="black")
+    e = math.floor(lx0)
+    while e <= lx1:
+        for k in (1, 2, 5):
+            v = k * 10 ** e
+            if x0 <= v <= x1:
+                text(X(v), h - m + 14, f"{v:g}", "m")
+                d.line([(X(v), h - m), (X(v), h - m + 4)], fill="black")
+        e += 1
+    front = sorted((p for p in pts if p.get("pareto")), key=lambda p: p["extract_ms"])
+    if len(front) > 1:
+        d.line([(X(p["extract_ms"]), Y(p[acc])) for p in front], fill=(204, 51, 51), width=1)
+    for p in pts:
+        c = (204, 51, 51) if p.get("pareto") else (51, 102, 204)
+        x, y = X(p["extract_ms"]), Y(p[acc])
+        d.ellipse([(x - 4, y - 4), (x + 4, y + 4)], fill=c)
+        if p.get("pareto"):
+            text(x + 6, y - 8, p["config"])
+    img.save(path)
+
+
 def pareto_plot(pts, path, title, acc):
     if not pts:
         print("configs_table: no configuration with both rank1 and extract_ms: no plot", file=sys.stderr)
@@ -158,10 +207,16 @@ def pareto_plot(pts, path, title, acc):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
+        try:
+            png_plot(pts, path, title, acc)
+            print(f"configs_table: wrote {path} (Pillow)", file=sys.stderr)
+            return
+        except ImportError:
+            pass
         svg = os.path.splitext(path)[0] + ".svg"
         svg_plot(pts, svg, acc)
-        print(f"configs_table: matplotlib is not installed (Debian: sudo apt-get install python3-matplotlib), "
-              f"so no PNG; wrote the plot as SVG to {svg}", file=sys.stderr)
+        print(f"configs_table: neither matplotlib nor Pillow is installed (Debian: sudo apt-get install "
+              f"python3-pil), so no PNG; wrote the plot as SVG to {svg}", file=sys.stderr)
         return
     fig, ax = plt.subplots(figsize=(9, 6))
     for p in pts:

@@ -30,6 +30,7 @@ packages=(
   "libgtest-dev:GoogleTest for the tests"
   "libgmock-dev:GoogleMock (GoogleTest's CMake package expects it)"
   "libbenchmark-dev:Google Benchmark for benchmarks/"
+  "python3-pil:Pillow, for the Pareto plot (PNG) of benchmarks/configs_table.py"
 )
 
 # Extra packages of the reliability gates only.
