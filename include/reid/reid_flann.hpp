@@ -8,3 +8,4 @@
 // compile time; see benchmarks/README.md, "Compile time").
 
 #include "reid/flann/flann_gallery.hpp"
+#include "reid/flann/stats.hpp"

@@ -4,10 +4,12 @@
 
 // The PCL adapter of reid (link reid::pcl): PCD point clouds in (points and colours as Eigen, or the
 // colour image, depth image and camera of an organised cloud). Only the adapter: include reid/reid.hpp
-// as well for the rest of reid, or better the narrow headers you use. The 3D reference descriptors
-// will join it here.
+// as well for the rest of reid, or better the narrow headers you use. With PCL's 3D descriptors
+// (PFH, PFHRGB, FPFH, SHOT, SHOTRGB) as references, and the PCD dataset kind.
 
+#include "reid/datasets/pcd.hpp"
 #include "reid/pcl/convert.hpp"
 #include "reid/pcl/pcd.hpp"
 #include "reid/pcl/pcd_header.hpp"
+#include "reid/pcl/pfh_reference.hpp"
 #include "reid/pcl/shot_reference.hpp"
