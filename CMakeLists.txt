@@ -57,7 +57,7 @@ target_link_libraries(reid INTERFACE Eigen3::Eigen)
 set(REID_COMPONENTS)  # the optional components this build provides (and installs)
 
 # ---- OpenCV component ---------------------------------------------------------------------------
-set(REID_OPENCV_MODULES core imgproc imgcodecs features2d)
+set(REID_OPENCV_MODULES core imgproc imgcodecs features2d objdetect)
 if(REID_WITH_OPENCV)
   find_package(OpenCV QUIET COMPONENTS ${REID_OPENCV_MODULES})
   if(NOT OpenCV_FOUND)

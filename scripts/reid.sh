@@ -30,6 +30,7 @@ packages=(
   "libgtest-dev:GoogleTest for the tests"
   "libgmock-dev:GoogleMock (GoogleTest's CMake package expects it)"
   "libbenchmark-dev:Google Benchmark for benchmarks/"
+  "opencv-data:OpenCV's face cascades, for PCM's optional front-facing frame filter"
 )
 
 # Extra packages of the reliability gates only.

@@ -28,7 +28,7 @@ reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_s
 if(TARGET reid::opencv)
   reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_freak_orb.cpp test_plot.cpp test_alloc_descriptors.cpp test_datasets.cpp
             test_surf_brief.cpp test_invariance.cpp
-            test_datasets_rgbd.cpp test_crops.cpp LIBS reid::opencv)
+            test_datasets_rgbd.cpp test_crops.cpp test_face_filter.cpp LIBS reid::opencv)
 endif()
 # PCL adapter, the RGB-D dataset kinds (frames needs OpenCV's codecs) and PCL as the oracle of the PCM
 # registration (pcl::VoxelGrid, MovingLeastSquares, IterativeClosestPoint: modules the component does not

@@ -56,6 +56,7 @@ enum class Status {
   kImplausiblePose,      ///< the skeleton's pose is physically implausible (PCM Sec. VIII frame filter)
   kBadKeypoint,          ///< a keypoint's position, radius or angle is not finite, or its radius not positive
   kNoModel,              ///< the gallery entry has no model (nothing enrolled for it yet)
+  kNotFrontFacing,       ///< no frontal face near the head joint (PCM Sec. VIII's optional face filter)
 };
 
 /// A short English description of a status, for messages.
@@ -113,6 +114,8 @@ enum class Status {
       return "keypoint position, radius or angle not finite, or radius not positive";
     case Status::kNoModel:
       return "no model enrolled for this identity";
+    case Status::kNotFrontFacing:
+      return "no frontal face near the head joint";
   }
   return "unknown status";
 }

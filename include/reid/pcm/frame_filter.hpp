@@ -9,7 +9,7 @@
 // with those of the legs and by comparing the relative orientation of the two legs against the
 // physically possible range". The checks below do that from joint positions, each with the range
 // it allows and why (PoseFilter<JS>::Setting). The front-facing check with a face detector near the
-// head (Sec. VIII-A) is not here: it needs OpenCV and belongs in an adapter.
+// head (Sec. VIII-A) needs OpenCV: reid/opencv/face_filter.hpp (FaceFilter, which runs this filter first).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -39,6 +39,7 @@ enum class PoseCheck {
   kLegsCompenetrate,  ///< the two legs' bones pass through each other
   kLegsCrossed,       ///< the legs swapped sides by more than a step can
   kElbowRange,        ///< an elbow bent beyond its flexion range
+  kFrontFacing,       ///< the optional face check (reid/opencv/face_filter.hpp); the status says why
 };
 
 /// The verdict of PoseFilter: status (kOk, kNoSkeleton, kTooFewJoints, kImplausiblePose), the check
