@@ -38,7 +38,7 @@ if(TARGET reid::pcl AND TARGET reid::opencv)
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)  # as for the component (top-level CMakeLists.txt)
   find_package(PCL 1.13 QUIET COMPONENTS common io kdtree search filters registration surface features)
   unset(CMAKE_DISABLE_FIND_PACKAGE_VTK)
-  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp test_pcm_ground_pcl.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
+  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp test_pcm_ground_pcl.cpp test_face_filter_pcl.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
             pcl_filters pcl_registration pcl_surface pcl_features)
   # g++ 12 -O2 flags PCL 1.13's own SVD step (transformation_estimation_svd.hpp) with -Warray-bounds.
   target_compile_options(test_pcl PRIVATE -Wno-array-bounds)

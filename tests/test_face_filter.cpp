@@ -25,6 +25,9 @@
 
 #include "reid/core/joint_sets/kinect_v1.hpp"
 #include "reid/opencv/face_filter.hpp"
+#include "reid/pcm/model_builder.hpp"
+#include "reid/pcm/pcm_gallery.hpp"
+#include "reid/pcm/pipeline.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -295,4 +298,28 @@ TEST(FaceFilter, ConcurrentChecksThroughOneDetectorGiveTheSerialVerdicts) {
     threads.emplace_back([&, k] { parallel[k] = check_turn(d, frames[k]).status; });
   for (auto& th : threads) th.join();
   EXPECT_EQ(parallel, serial);
+}
+
+TEST(FaceFilter, SlotsIntoThePcmPipelineAsItsFilterPolicyAndStopsTheWarpOfABackFrame) {
+  REQUIRE_CASCADE();
+  REID_REQUIRE_DATA(turn_dir());
+  using Pipeline =
+      reid::pcm::PcmPipeline<reid::KinectV1, reid::pcm::ModelBuilder, reid::pcm::PcmGallery,
+                             reid::pcm::NearestLinkSegmentation<reid::KinectV1>,
+                             reid::pcm::StandardPoseWarp<reid::KinectV1>, reid::pcm::SkeletonD13<reid::KinectV1>,
+                             reid::ProductFusion, reid::Vote, FaceFilter<reid::KinectV1, AnyPose>>;
+  const Pipeline pipeline;
+  const TurnFrame t = read_turn(46);
+  const auto head = head_from_mask(t, turn_camera());
+  ASSERT_TRUE(head);
+  const auto s = head_only(*head);
+  reid::Frame<reid::KinectV1> f;
+  f.colour = *reid::opencv::view_of(t.colour);
+  f.camera = turn_camera();
+  f.skeleton = &s;
+  Pipeline::Workspace ws;
+  Pipeline::pose_state pose{};
+  EXPECT_EQ(pipeline.warp(f, pose, ws), Status::kNotFrontFacing);
+  EXPECT_EQ(ws.frame.verdict.failed, reid::pcm::PoseCheck::kFrontFacing);
+  EXPECT_TRUE(ws.warped.empty());
 }

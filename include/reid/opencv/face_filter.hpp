@@ -80,7 +80,9 @@ struct FaceFilterSetting {
   float min_head_px = 48.f;                   ///< smaller heads get the window upscaled to this ...
   float max_upscale = 2.f;                    ///< ... by at most this factor
   double scale_factor = 1.1;                  ///< detectMultiScale's pyramid step
-  int min_neighbours = 3;                     ///< detectMultiScale's grouping threshold
+  int min_neighbours = 5;                     ///< detectMultiScale's grouping threshold (3, OpenCV's default,
+                                              ///< took a profile seen in pcl-five-people for a face; 5 keeps every
+                                              ///< frontal frame of uva-cv2-person-turn)
 };
 
 /// What the face check found. A plain value type: copy it freely between threads.
