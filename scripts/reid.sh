@@ -31,6 +31,7 @@ packages=(
   "libgmock-dev:GoogleMock (GoogleTest's CMake package expects it)"
   "libbenchmark-dev:Google Benchmark for benchmarks/"
   "python3-pil:Pillow, for the Pareto plot (PNG) of benchmarks/configs_table.py"
+  "opencv-data:OpenCV's face cascades, for PCM's optional front-facing frame filter"
 )
 
 # Extra packages of the reliability gates only.

@@ -28,7 +28,7 @@ reid_test(test_core SOURCES test_core.cpp test_matching.cpp test_eval.cpp test_s
 if(TARGET reid::opencv)
   reid_test(test_opencv SOURCES test_sift.cpp test_orb.cpp test_freak_orb.cpp test_plot.cpp test_alloc_descriptors.cpp test_datasets.cpp
             test_surf_brief.cpp test_invariance.cpp
-            test_datasets_rgbd.cpp test_crops.cpp LIBS reid::opencv)
+            test_datasets_rgbd.cpp test_crops.cpp test_face_filter.cpp LIBS reid::opencv)
 endif()
 # PCL adapter, the RGB-D dataset kinds (frames needs OpenCV's codecs) and PCL as the oracle of the PCM
 # registration (pcl::VoxelGrid, MovingLeastSquares, IterativeClosestPoint: modules the component does not
@@ -38,7 +38,7 @@ if(TARGET reid::pcl AND TARGET reid::opencv)
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)  # as for the component (top-level CMakeLists.txt)
   find_package(PCL 1.13 QUIET COMPONENTS common io kdtree search filters registration surface features)
   unset(CMAKE_DISABLE_FIND_PACKAGE_VTK)
-  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp test_pcm_ground_pcl.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
+  reid_test(test_pcl SOURCES test_pcl.cpp test_shot.cpp test_pfh.cpp test_pcm_ground_pcl.cpp test_face_filter_pcl.cpp LIBS reid::pcl reid::opencv pcl_kdtree pcl_search
             pcl_filters pcl_registration pcl_surface pcl_features)
   # g++ 12 -O2 flags PCL 1.13's own SVD step (transformation_estimation_svd.hpp) with -Warray-bounds.
   target_compile_options(test_pcl PRIVATE -Wno-array-bounds)

@@ -57,6 +57,7 @@ enum class Status {
   kBadKeypoint,          ///< a keypoint's position, radius or angle is not finite, or its radius not positive
   kNoModel,              ///< the gallery entry has no model (nothing enrolled for it yet)
   kNoKeypoints,          ///< a keypoint detector found no keypoint (empty person mask, featureless region)
+  kNotFrontFacing,       ///< no frontal face near the head joint (PCM Sec. VIII's optional face filter)
 };
 
 /// A short English description of a status, for messages.
@@ -116,6 +117,8 @@ enum class Status {
       return "no model enrolled for this identity";
     case Status::kNoKeypoints:
       return "no keypoint detected (empty person mask or featureless region)";
+    case Status::kNotFrontFacing:
+      return "no frontal face near the head joint";
   }
   return "unknown status";
 }
