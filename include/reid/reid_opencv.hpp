@@ -12,6 +12,7 @@
 #include "reid/datasets/frames.hpp"
 #include "reid/datasets/iaslab.hpp"
 #include "reid/opencv/convert.hpp"
+#include "reid/opencv/face_filter.hpp"
 #include "reid/opencv/image_io.hpp"
 #include "reid/opencv/orb.hpp"
 #include "reid/opencv/plot.hpp"
