@@ -6,9 +6,10 @@
 // Eq. 1 neighbourhood; here it is plugged into the SPS pipeline with TJ matching and multi-frame
 // voting (and examples/bench_configs.cpp puts it in the benchmark matrix by adding it to a list).
 
+#include "custom_descriptor.hpp"
+
 #include <cstdio>
 
-#include "custom_descriptor.hpp"
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "reid/synth/people.hpp"
 

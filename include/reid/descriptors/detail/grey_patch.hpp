@@ -89,8 +89,8 @@ inline void grey_span_portable(const std::uint8_t* p, int n, std::uint8_t* out) 
 /// Greys of pixels 0..3 and 4..7 at q as 8 x int32 (the step of grey_span_avx2).
 template <int Ch>
 __attribute__((target("avx2"), always_inline)) inline __m256i grey_8(const std::uint8_t* q, __m256i shuf_bg,
-                                                                    __m256i shuf_r, __m256i w_bg, __m256i w_r,
-                                                                    __m256i half) noexcept {
+                                                                     __m256i shuf_r, __m256i w_bg, __m256i w_r,
+                                                                     __m256i half) noexcept {
   const __m256i v =
       _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))),
                               _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 4 * Ch)), 1);
@@ -108,8 +108,8 @@ template <int Ch, int R, int G, int B>
 __attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p, int n, std::uint8_t* out) noexcept {
   static_assert(Ch == 3 || Ch == 4, "grey_span_avx2 is for 3- and 4-channel layouts");
   constexpr char z = -1;  // shuffle index that writes 0
-  const __m128i bg = _mm_setr_epi8(B, z, G, z, B + Ch, z, G + Ch, z, B + 2 * Ch, z, G + 2 * Ch, z, B + 3 * Ch, z,
-                                   G + 3 * Ch, z);
+  const __m128i bg =
+      _mm_setr_epi8(B, z, G, z, B + Ch, z, G + Ch, z, B + 2 * Ch, z, G + 2 * Ch, z, B + 3 * Ch, z, G + 3 * Ch, z);
   const __m128i rr = _mm_setr_epi8(R, z, z, z, R + Ch, z, z, z, R + 2 * Ch, z, z, z, R + 3 * Ch, z, z, z);
   const __m256i shuf_bg = _mm256_broadcastsi128_si256(bg), shuf_r = _mm256_broadcastsi128_si256(rr);
   const __m256i w_bg = _mm256_set1_epi32(static_cast<int>((19235u << 16) | 3735u));  // words: b, g
@@ -120,10 +120,12 @@ __attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p
   for (; k + kStop <= n; k += 16) {
     const std::uint8_t* q = p + static_cast<std::ptrdiff_t>(k) * Ch;
     // words: pixels 0-3, 8-11 | 4-7, 12-15; the qword permute puts them in order
-    const __m256i w = _mm256_permute4x64_epi64(_mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half), grey_8<Ch>(q + 8 * Ch, shuf_bg, shuf_r, w_bg, w_r, half)), 0xD8);
+    const __m256i w =
+        _mm256_permute4x64_epi64(_mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half),
+                                                    grey_8<Ch>(q + 8 * Ch, shuf_bg, shuf_r, w_bg, w_r, half)),
+                                 0xD8);
     const __m256i b = _mm256_packus_epi16(w, w);  // bytes 0-7 | 8-15 in each lane's low half
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k),
-                     _mm256_castsi256_si128(_mm256_permute4x64_epi64(b, 0x08)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k), _mm256_castsi256_si128(_mm256_permute4x64_epi64(b, 0x08)));
   }
   for (p += static_cast<std::ptrdiff_t>(k) * Ch; k < n; ++k, p += Ch) out[k] = gray_from_rgb(p[R], p[G], p[B]);
 }

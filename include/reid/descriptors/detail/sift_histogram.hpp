@@ -98,9 +98,8 @@ inline constexpr std::size_t kChunk = 128;
 /// The body of trilinear_weights (compiled into each copy).
 REID_DISPATCH_INLINE void trilinear_weights_body(const float* __restrict sr, const float* __restrict sc,
                                                  const float* __restrict so, const float* __restrict sm,
-                                                 std::size_t count, float ori,
-                                                 float bins_per_deg, std::int32_t* __restrict base,
-                                                 float* __restrict w) noexcept {
+                                                 std::size_t count, float ori, float bins_per_deg,
+                                                 std::int32_t* __restrict base, float* __restrict w) noexcept {
   constexpr int d = kCells, n = kBins;
   constexpr int col = n + 2, row_stride = (d + 2) * col;
   for (std::size_t k = 0; k < count; ++k) {

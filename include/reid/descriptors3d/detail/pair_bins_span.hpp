@@ -255,7 +255,8 @@ inline void pair_bins_span(const PairSoA& a, std::size_t i, std::size_t j0, std:
     // behaviour), then truncation is floor. A clamped position lands on an edge, as it would have.
     const auto clamp_pos = [fn](float p) { return p > 0.f ? (p < fn ? p : fn) : 0.f; };
     const float c1 = clamp_pos(pos1), c2 = clamp_pos(pos2), c3 = clamp_pos(pos3);
-    const auto k1 = static_cast<std::int32_t>(c1), k2 = static_cast<std::int32_t>(c2), k3 = static_cast<std::int32_t>(c3);
+    const auto k1 = static_cast<std::int32_t>(c1), k2 = static_cast<std::int32_t>(c2),
+               k3 = static_cast<std::int32_t>(c3);
     const float e1 = c1 - static_cast<float>(k1), e2 = c2 - static_cast<float>(k2), e3 = c3 - static_cast<float>(k3);
     // Non-short-circuit | keeps the loop free of branches (vectorised).
     const int edge = static_cast<int>(e1 < 1e-4f) | static_cast<int>(e1 > 1.f - 1e-4f) | static_cast<int>(e2 < 1e-4f) |
