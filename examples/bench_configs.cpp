@@ -3,7 +3,8 @@
 //
 // The benchmark matrix of the configurations reid ships: every 2D descriptor (SIFT, SURF, BRIEF, ORB,
 // FREAK), the 3D ones (FPFH, SHOT) and the custom descriptor of examples/custom_descriptor.hpp, each x
-// TJ/AJ/NHF x brute-force/FLANN gallery x single-frame/vote, registered through
+// TJ/AJ/NHF x brute-force/FLANN gallery x single-frame/vote, and each 2D descriptor on joints placed
+// from person crops (<d>-crop-aj / -crop-aj-nhf, for crop data sets without skeletons), registered through
 // reid/bench/pipeline_bench.hpp from the type lists of bench/matrix.hpp (one translation unit per
 // descriptor family). Speed and accuracy come out of one run; pick a subset with --benchmark_filter:
 //
@@ -12,8 +13,8 @@
 //   benchmarks/ratios.py --configs m.json --sort rank1 --pareto pareto.png
 //
 // Own options (before Google Benchmark's): --data=synth:easy|synth:hard|KIND:PATH (any dataset kind
-// reid_eval reads; the matrix pipelines need Kinect v1 skeletons), --identities=N and --frames=N (the
-// demo's people and frames a sequence; --frames also caps the frames a dataset sequence gives),
+// reid_eval reads with Kinect v1 joints: skeleton configurations need skeletons, crop ones any images), --identities=N
+// and --frames=N (the demo's people and frames a sequence; --frames also caps the frames a dataset sequence gives),
 // --gallery_sizes=N,N,... (signatures; 0 = the whole gallery of the data). allocs_* counters come from
 // the replaced operator new of tests/support/allocation_counter.hpp, installed below.
 #include <benchmark/benchmark.h>

@@ -9,4 +9,6 @@
 void bench_configs::register_binary(const Options& o) {
   register_descriptor<reid::Brief<256>>("brief", o);
   register_descriptor<reid::Orb>("orb", o);
+  register_crop_descriptor<reid::Brief<256>>("brief", o);
+  register_crop_descriptor<reid::Orb>("orb", o);
 }

@@ -4,4 +4,7 @@
 #include "bench/matrix.hpp"
 #include "reid/descriptors/freak.hpp"
 
-void bench_configs::register_freak(const Options& o) { register_descriptor<reid::Freak>("freak", o); }
+void bench_configs::register_freak(const Options& o) {
+  register_descriptor<reid::Freak>("freak", o);
+  register_crop_descriptor<reid::Freak>("freak", o);
+}

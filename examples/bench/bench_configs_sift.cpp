@@ -4,4 +4,7 @@
 #include "bench/matrix.hpp"
 #include "reid/descriptors/sift.hpp"
 
-void bench_configs::register_sift(const Options& o) { register_descriptor<reid::Sift>("sift", o); }
+void bench_configs::register_sift(const Options& o) {
+  register_descriptor<reid::Sift>("sift", o);
+  register_crop_descriptor<reid::Sift>("sift", o);
+}

@@ -4,4 +4,7 @@
 #include "bench/matrix.hpp"
 #include "reid/descriptors/surf.hpp"
 
-void bench_configs::register_surf(const Options& o) { register_descriptor<reid::Surf>("surf", o); }
+void bench_configs::register_surf(const Options& o) {
+  register_descriptor<reid::Surf>("surf", o);
+  register_crop_descriptor<reid::Surf>("surf", o);
+}
