@@ -93,7 +93,7 @@ __attribute__((target("avx2"), always_inline)) inline __m256i grey_8(const std::
                                                                      __m256i half) noexcept {
   const __m256i v =
       _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))),
-                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 4 * Ch)), 1);
+                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + std::ptrdiff_t{4} * Ch)), 1);
   const __m256i s = _mm256_add_epi32(_mm256_madd_epi16(_mm256_shuffle_epi8(v, shuf_bg), w_bg),
                                      _mm256_madd_epi16(_mm256_shuffle_epi8(v, shuf_r), w_r));
   return _mm256_srli_epi32(_mm256_add_epi32(s, half), 15);
@@ -122,7 +122,7 @@ __attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p
     // words: pixels 0-3, 8-11 | 4-7, 12-15; the qword permute puts them in order
     const __m256i w =
         _mm256_permute4x64_epi64(_mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half),
-                                                    grey_8<Ch>(q + 8 * Ch, shuf_bg, shuf_r, w_bg, w_r, half)),
+                                                    grey_8<Ch>(q + std::ptrdiff_t{8} * Ch, shuf_bg, shuf_r, w_bg, w_r, half)),
                                  0xD8);
     const __m256i b = _mm256_packus_epi16(w, w);  // bytes 0-7 | 8-15 in each lane's low half
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k), _mm256_castsi256_si128(_mm256_permute4x64_epi64(b, 0x08)));

@@ -330,7 +330,7 @@ inline void resize_window(const LevelWindow& src, int sw, int sh, int dw_full, i
       std::uint8_t* m = s.masks.data() + 32 * g;
       for (int j = 0; j < 8; ++j) {
         const int o = l[j] - b;
-        std::uint8_t* e = m + 16 * (j / 4) + 4 * (j % 4);
+        std::uint8_t* e = m + static_cast<std::ptrdiff_t>(16 * (j / 4) + 4 * (j % 4));
         e[0] = static_cast<std::uint8_t>(o & 15);
         e[1] = 0x80;
         e[2] = static_cast<std::uint8_t>((o + 1) & 15);
