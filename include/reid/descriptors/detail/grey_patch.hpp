@@ -120,10 +120,10 @@ __attribute__((target("avx2"))) inline void grey_span_avx2(const std::uint8_t* p
   for (; k + kStop <= n; k += 16) {
     const std::uint8_t* q = p + static_cast<std::ptrdiff_t>(k) * Ch;
     // words: pixels 0-3, 8-11 | 4-7, 12-15; the qword permute puts them in order
-    const __m256i w =
-        _mm256_permute4x64_epi64(_mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half),
-                                                    grey_8<Ch>(q + std::ptrdiff_t{8} * Ch, shuf_bg, shuf_r, w_bg, w_r, half)),
-                                 0xD8);
+    const __m256i w = _mm256_permute4x64_epi64(
+        _mm256_packs_epi32(grey_8<Ch>(q, shuf_bg, shuf_r, w_bg, w_r, half),
+                           grey_8<Ch>(q + std::ptrdiff_t{8} * Ch, shuf_bg, shuf_r, w_bg, w_r, half)),
+        0xD8);
     const __m256i b = _mm256_packus_epi16(w, w);  // bytes 0-7 | 8-15 in each lane's low half
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k), _mm256_castsi256_si128(_mm256_permute4x64_epi64(b, 0x08)));
   }
