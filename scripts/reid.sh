@@ -92,8 +92,9 @@ case "${1:-}" in
     t0=$SECONDS
     echo "== gate: formatting (.clang-format, check mode)"
     bash scripts/check_format.sh
-    # One clang++ build serves three gates: -Werror (reid_warnings) on every target, AddressSanitizer +
-    # UndefinedBehaviorSanitizer on every test, and the compile commands clang-tidy and the fuzzers use.
+    # One clang++ build serves three gates: -Werror (reid_warnings) on the tests and fuzzers (examples/ and
+    # benchmarks/ are g++'s, in the test stage), AddressSanitizer + UndefinedBehaviorSanitizer on every
+    # test, and the compile commands clang-tidy and the fuzzers use.
     echo "== gate: clang++ -Werror build with AddressSanitizer + UndefinedBehaviorSanitizer"
     cmake --preset asan
     cmake --build --preset asan -j "$jobs"
