@@ -299,6 +299,11 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
                             test_surf_brief.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
 
 # Concurrency (also run under ThreadSanitizer: cmake --preset tsan).
+# Robot use (issue 11): open-set answers, streaming, persistent and shared galleries. Core only, its own
+# program so it builds without the big test binaries. One source per line: several people add here.
+reid_test(test_robot SOURCES
+          test_open_set.cpp
+          LIBS reid::reid)
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 
 # reid_eval end to end (outputs and command-line errors).
