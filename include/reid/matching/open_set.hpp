@@ -61,8 +61,8 @@ enum class OpenSetOutcome : std::uint8_t {
 /// identity whatever the outcome (empty for kNoComparableScore), so a caller can log what was
 /// refused. A plain value type: safe to share between threads.
 struct OpenSetAnswer {
-  std::optional<IdentityId> id;       ///< the accepted identity; empty: unknown
-  std::optional<IdentityId> nearest;  ///< the nearest identity, accepted or not
+  std::optional<IdentityId> id;                             ///< the accepted identity; empty: unknown
+  std::optional<IdentityId> nearest;                        ///< the nearest identity, accepted or not
   float distance = std::numeric_limits<float>::infinity();  ///< the nearest identity's score
   float second = std::numeric_limits<float>::infinity();    ///< the second-best identity's score
   float margin = 0.f;  ///< relative margin (second - distance) / second, see the header comment
