@@ -28,6 +28,10 @@
 #include "reid/pipeline/sps_pipeline.hpp"
 #include "sps_methods.hpp"
 
+// The metric's fit (its Eigen decompositions) is compiled once, in sps_sift.cpp, not in each unit.
+extern template reid::Status reid::LearnedMetric::fit<double>(const Eigen::MatrixXf&,
+                                                              const std::vector<reid::IdentityId>&);
+
 namespace reid_eval {
 
 template <class Source, class Desc, class JointPolicy>

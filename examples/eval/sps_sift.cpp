@@ -5,6 +5,9 @@
 
 #include "sps_methods_impl.hpp"
 
+// The one instantiation of the metric's fit (declared extern in sps_methods_impl.hpp).
+template reid::Status reid::LearnedMetric::fit<double>(const Eigen::MatrixXf&, const std::vector<reid::IdentityId>&);
+
 namespace reid_eval {
 template std::optional<SpsRunner> make_sps_runner<reid::Sift>(const std::string&, bool);
 template std::optional<SpsRunner> make_sps_runner<Fused>(const std::string&, bool);

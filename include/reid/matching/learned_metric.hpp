@@ -70,7 +70,13 @@ class LearnedMetric {
   /// NaN or infinite values, (kTooFewPeople) fewer than `min_identities` people with two
   /// samples or fewer than two people, and (kSingularCovariance) a covariance of differences that
   /// cannot be inverted. The metric is unchanged when it refuses.
+  /// fit is a template (over `Real`, which must be double) only so that its Eigen decompositions (BDCSVD, the
+  /// eigensolvers: 34 s of g++ -O3 per translation unit) are compiled where fit is called, not in every unit that
+  /// includes this header; a program calling it from several units can instantiate it once with `extern template`
+  /// (examples/eval/sps_methods_impl.hpp does).
+  template <class Real = double>
   [[nodiscard]] Status fit(const Eigen::MatrixXf& samples, const std::vector<IdentityId>& labels) {
+    static_assert(std::is_same_v<Real, double>, "reid: LearnedMetric::fit computes in double");
     const Eigen::Index n = samples.rows(), d = samples.cols();
     if (static_cast<std::size_t>(n) != labels.size()) return Status::kLengthMismatch;
     if (!samples.allFinite()) return Status::kNonFiniteDescriptor;
@@ -81,10 +87,10 @@ class LearnedMetric {
       if (rows.size() >= 2) ++paired;
     if (members.size() < 2 || paired < std::max(1, setting_.min_identities) || d == 0) return Status::kTooFewPeople;
 
-    using MatD = Eigen::MatrixXd;
-    using VecD = Eigen::VectorXd;
-    const Eigen::RowVectorXd mean = samples.cast<double>().colwise().mean();
-    const MatD centred = samples.cast<double>().rowwise() - mean;
+    using MatD = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
+    using VecD = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+    const Eigen::Matrix<Real, 1, Eigen::Dynamic> mean = samples.cast<Real>().colwise().mean();
+    const MatD centred = samples.cast<Real>().rowwise() - mean;
     const Eigen::Index k =
         std::min<Eigen::Index>({static_cast<Eigen::Index>(std::max(1, setting_.pca_dims)), n - 1, d});
     if (k < 1) return Status::kTooFewPeople;
@@ -132,8 +138,8 @@ class LearnedMetric {
     if (es.info() != Eigen::Success) return Status::kSingularCovariance;
     const VecD lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
     const MatD W = lambda.asDiagonal() * es.eigenvectors().transpose() * P;
-    W_ = W.cast<float>();
-    mean_ = mean.transpose().cast<float>();
+    W_ = W.template cast<float>();
+    mean_ = mean.transpose().template cast<float>();
     return Status::kOk;
   }
 
@@ -157,10 +163,12 @@ class LearnedMetric {
   }
 
  private:
-  bool well_conditioned(const Eigen::MatrixXd& c) const {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(c, Eigen::EigenvaluesOnly);
+  template <class Mat>
+  bool well_conditioned(const Mat& c) const {
+    Eigen::SelfAdjointEigenSolver<Mat> es(c, Eigen::EigenvaluesOnly);
     if (es.info() != Eigen::Success) return false;
-    const double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().maxCoeff();
+    const double lo = static_cast<double>(es.eigenvalues().minCoeff());
+    const double hi = static_cast<double>(es.eigenvalues().maxCoeff());
     return std::isfinite(lo) && hi > 0 && lo > setting_.min_condition * hi;
   }
 
