@@ -304,7 +304,7 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
 reid_test(test_robot SOURCES
           test_open_set.cpp
           LIBS reid::reid)
-reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
+reid_test(test_concurrency SOURCES test_concurrency.cpp test_shared_gallery.cpp LIBS reid::reid LABELS concurrency)
 
 # reid_eval end to end (outputs and command-line errors).
 if(TARGET reid_eval AND CMAKE_VERSION VERSION_LESS 3.19)
