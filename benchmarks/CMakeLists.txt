@@ -15,6 +15,8 @@ function(reid_benchmark name)
 endfunction()
 
 reid_benchmark(bench_pipeline SOURCES bench_pipeline.cpp bench_pcm_body.cpp LIBS reid::reid)
+# SharedGallery: query throughput on 1 and 2 threads with and without a thread enrolling, the cost of one change.
+reid_benchmark(bench_shared_gallery SOURCES bench_shared_gallery.cpp LIBS reid::reid)
 if(TARGET reid::opencv)
   reid_benchmark(bench_extract SOURCES bench_sift.cpp bench_orb.cpp bench_surf_brief.cpp LIBS reid::opencv)
 endif()

@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "reid/io/gallery_file.hpp"
 #include "reid/matching/gallery.hpp"
 #include "reid/matching/shared_gallery.hpp"
+#include "support/splitmix.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -30,16 +30,16 @@ constexpr int kDims = 8;
 // a checker can rebuild every signature an identity was enrolled with.
 template <class T>
 reid::Signature<T, JS> make_sig(std::int64_t id, int k, int dims = kDims) {
-  std::mt19937 rng(static_cast<std::uint32_t>(id * 7919 + k));
+  reid::test::SplitMix64 rng{static_cast<std::uint64_t>(id * 7919 + k)};
   reid::Signature<T, JS> s(dims);
   std::vector<T> row(static_cast<std::size_t>(dims));
   for (int j = 0; j < JS::kCount; ++j) {
-    if (rng() % 3 == 0 && !(j == JS::kCount - 1 && s.empty())) continue;  // partial masks, never empty
+    if (rng.below(3) == 0 && !(j == JS::kCount - 1 && s.empty())) continue;  // partial masks, never empty
     for (auto& v : row) {
       if constexpr (std::is_floating_point_v<T>)
-        v = static_cast<T>(std::uniform_real_distribution<float>(0.f, 1.f)(rng));
+        v = static_cast<T>(rng.uniformf());
       else
-        v = static_cast<T>(rng() & 0xff);
+        v = static_cast<T>(rng.next() & 0xffu);
     }
     s.push_row(j, row.data());
   }
@@ -66,14 +66,14 @@ TYPED_TEST(SharedGalleryTyped, ScoresEqualAGalleryWithTheSameEnrolmentsAndRemova
   setting.min_common_joints = 3;  // some pairs score +infinity
   G plain(setting);
   reid::SharedGallery<G> shared(setting, {}, 4);  // small segments: appends, compactions, dropped segments
-  std::mt19937 rng(11);
+  reid::test::SplitMix64 rng{11};
   std::vector<int> next_k(40, 0);
   for (int step = 0; step < 400; ++step) {
-    const auto id = static_cast<std::int64_t>(rng() % 40);
-    if (rng() % 4 == 0) {
+    const auto id = static_cast<std::int64_t>(rng.below(40));
+    if (rng.below(4) == 0) {
       EXPECT_EQ(shared.remove(id), plain.remove(id)) << "step " << step;
-    } else if (rng() % 5 == 0) {  // a batch: several enrolments and a removal in one publication
-      const auto other = static_cast<std::int64_t>(rng() % 40);
+    } else if (rng.below(5) == 0) {  // a batch: several enrolments and a removal in one publication
+      const auto other = static_cast<std::int64_t>(rng.below(40));
       const int k = next_k[static_cast<std::size_t>(id)]++;
       const auto st = shared.update([&](typename reid::SharedGallery<G>::Builder& b) {
         EXPECT_EQ(b.enrol(id, make_sig<T>(id, k)), reid::Status::kOk);
@@ -139,6 +139,7 @@ TEST(SharedGallery, ABatchedUpdateIsOnePublicationAndReadersSeeNoneOfItUntilThen
   });
   const auto after = g.snapshot();
   EXPECT_NE(after, before);
+  EXPECT_EQ(after->version(), before->version() + 1) << "one update, one publication";
   EXPECT_EQ(after->identity_ids(), (std::vector<reid::IdentityId>{2, 3}));
   EXPECT_EQ(before->identity_ids(), (std::vector<reid::IdentityId>{1})) << "an old snapshot changed";
 }
@@ -249,8 +250,12 @@ TEST(SharedGallery, SeveralThreadsMatchWhileOthersEnrolRemoveAndSaveAndEveryAnsw
   std::atomic<int> failures{0};
   const reid::Euclidean dist;
 
-  auto check = [&](const std::shared_ptr<const Shared::Snapshot>& snap, const reid::Signature<float, JS>& probe) {
+  std::vector<std::vector<std::uint64_t>> seen(2);  // snapshot versions each matcher saw, in order
+  auto check = [&](const std::shared_ptr<const Shared::Snapshot>& snap, const reid::Signature<float, JS>& probe,
+                   std::vector<std::uint64_t>& versions) {
     const auto out = snap->match(probe);
+    if (!versions.empty() && snap->version() < versions.back()) ++failures;  // went back in time
+    if (versions.empty() || versions.back() != snap->version()) versions.push_back(snap->version());
     if (snap->size() != snap->identities() * kPerIdentity) ++failures;  // half an update visible
     if (out.ids != snap->identity_ids()) ++failures;
     for (std::size_t i = 0; i < out.ids.size(); ++i) {
@@ -269,13 +274,15 @@ TEST(SharedGallery, SeveralThreadsMatchWhileOthersEnrolRemoveAndSaveAndEveryAnsw
       reid::IdentityScores out;
       int rounds = 0;
       while (!done.load() || rounds < 20) {
-        check(g.snapshot(), probe);
+        check(g.snapshot(), probe, seen[static_cast<std::size_t>(t)]);
         (void)g.match(probe, out);  // the direct path, too
         ++rounds;
       }
     });
-  threads.emplace_back([&] {  // enrols
+  threads.emplace_back([&] {  // enrols; every 10 identities it lets the matchers check twice
     for (int id = 0; id < kIdentities; ++id) {
+      if (id % 10 == 0)
+        for (const long target = checked.load() + 2; checked.load() < target;) std::this_thread::yield();
       g.update([&](Shared::Builder& b) {
         for (int k = 0; k < kPerIdentity; ++k)
           if (b.enrol(id, make_sig<float>(id, k)) != reid::Status::kOk) ++failures;
@@ -311,6 +318,8 @@ TEST(SharedGallery, SeveralThreadsMatchWhileOthersEnrolRemoveAndSaveAndEveryAnsw
   threads[1].join();
   EXPECT_EQ(failures.load(), 0);
   EXPECT_GE(checked.load(), 40);
+  EXPECT_GE(seen[0].size() + seen[1].size(), 12u) << "the matchers did not see the gallery change";
+  EXPECT_EQ(g.snapshot()->version(), static_cast<std::uint64_t>(kIdentities + kIdentities - 20));
   EXPECT_EQ(g.snapshot()->identities(), 20u);
   EXPECT_EQ(g.snapshot()->size(), 20u * kPerIdentity);
   EXPECT_LE(g.snapshot()->slots(), 2 * g.snapshot()->size() + g.snapshot()->segments());

@@ -77,6 +77,7 @@
 #include "reid/matching/learned_metric.hpp"
 #include "reid/matching/open_set.hpp"
 #include "reid/matching/ratio_test_gallery.hpp"
+#include "reid/matching/shared_gallery.hpp"
 #include "reid/pcm/body_parts.hpp"
 #include "reid/pcm/cloud_ground_plane.hpp"
 #include "reid/pcm/fitness.hpp"

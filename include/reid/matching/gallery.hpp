@@ -22,7 +22,11 @@ namespace reid {
 /// between the probe and each identity's signatures (nearest neighbour), in enrolment order
 /// of the identities.
 /// Thread safety: `match` and the other const members may run concurrently from any number of
-/// threads; `enrol` and `remove` need exclusive access (no concurrent match).
+/// threads; `enrol` and `remove` need exclusive access. An enrol or remove while another thread
+/// matches (or reads signatures(), identity_ids(), size()) is a data race: undefined behaviour,
+/// in practice wrong scores or a crash in the distance loop when the signature vector
+/// reallocates. Use reid::SharedGallery<Gallery> (matching/shared_gallery.hpp) to match from many
+/// threads while one thread enrols or removes: a query there never waits on an enrolment.
 template <class T, class JS, class Dist = typename detail::default_distance<T>::type>
 class Gallery {
  public:

@@ -236,6 +236,9 @@ class SharedGallery<Gallery<T, JS, Dist>> {
     [[nodiscard]] int dims() const noexcept { return dims_; }
     [[nodiscard]] const Setting& setting() const noexcept { return setting_; }
     [[nodiscard]] const Dist& distance() const noexcept { return dist_; }
+    /// Publications before this snapshot (0 for the empty gallery a SharedGallery starts with):
+    /// a later snapshot has a larger version, so a cached answer can tell it is stale.
+    [[nodiscard]] std::uint64_t version() const noexcept { return version_; }
     /// Segments referenced (live and dead slots), for memory accounting.
     [[nodiscard]] std::size_t segments() const noexcept { return segments_.size(); }
     /// Slots referenced, live or dead (size() <= slots() <= 2 size() + segments()).
@@ -263,6 +266,7 @@ class SharedGallery<Gallery<T, JS, Dist>> {
     Dist dist_;
     int dims_ = 0;
     std::size_t live_ = 0;
+    std::uint64_t version_ = 0;
     std::vector<SegmentRef> segments_;
     std::vector<IdentityId> ids_;             // output order
     std::vector<std::uint32_t> key_of_slot_;  // key of ids_[i]
@@ -454,6 +458,7 @@ class SharedGallery<Gallery<T, JS, Dist>> {
   void commit(Builder& b) {
     if (!b.changed_) return;
     b.compact();
+    ++b.s_.version_;
     auto next = std::make_shared<const Snapshot>(std::move(b.s_));
     std::shared_ptr<const Snapshot> old = slot_.exchange(std::move(next));
     tail_ = std::move(b.tail_);
