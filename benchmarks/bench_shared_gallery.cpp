@@ -5,10 +5,11 @@
 //
 // shared_gallery_match/<threads>/<enrolling>: probes matched against a SharedGallery of 1,000
 //   SIFT-like signatures (100 identities x 10, 20 joints x 128 floats) by <threads> threads (the
-//   benchmark's own and threads-1 helpers), while (enrolling = 1) one more thread enrols a new
-//   identity and removes the previous one back to back, as fast as it can. Counters: qps = probes
+//   benchmark's own and threads-1 helpers), while one more thread enrols a new identity and
+//   removes the previous one: enrolling = 1 back to back, as fast as it can (it takes a core of
+//   its own), 2 a hundred times a second (a robot's rate), 0 not at all. Counters: qps = probes
 //   matched per second by all reader threads together (wall clock), enrols_per_s = enrol+remove
-//   pairs per second of the writer.
+//   pairs per second of the writer, p99_us / max_us = latency of one match on the benchmark thread.
 // gallery_match/<threads>/0: the same probes on a plain Gallery, nobody enrolling (the reference:
 //   a plain Gallery cannot be enrolled into while it is matched).
 // locked_gallery_match/<threads>/<enrolling>: a plain Gallery behind a std::shared_mutex (readers
@@ -24,6 +25,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -80,11 +82,14 @@ const QueryData& query_data() {
 }
 
 // Runs `match(probe_index)` on the benchmark thread and threads-1 helpers, and `write(i)` on one
-// more thread when enrolling; reports probes per second of all readers and writes per second.
+// more thread when enrolling (1: back to back, 2: 100 times a second); reports probes per second
+// of all readers, writes per second, and the benchmark thread's 99th-percentile and worst
+// latency of one match (what a reader waiting on a writer shows up in).
 template <class Match, class Write>
 void run_readers(benchmark::State& state, Match match, Write write) {
+  using Clock = std::chrono::steady_clock;
   const auto threads = static_cast<int>(state.range(0));
-  const bool enrolling = state.range(1) != 0;
+  const auto enrolling = state.range(1);
   std::atomic<bool> stop{false};
   std::atomic<long> helper_queries{0}, writes{0};
   std::vector<std::thread> helpers;
@@ -95,21 +100,35 @@ void run_readers(benchmark::State& state, Match match, Write write) {
       helper_queries += n;
     });
   std::thread writer;
-  if (enrolling)
+  if (enrolling != 0)
     writer = std::thread([&] {
       long n = 0;
-      for (std::size_t i = 0; !stop.load(std::memory_order_relaxed); ++i, ++n) write(i);
+      for (std::size_t i = 0; !stop.load(std::memory_order_relaxed); ++i, ++n) {
+        write(i);
+        if (enrolling == 2) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
       writes += n;
     });
-  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<double> latency;
+  latency.reserve(1 << 16);
+  const auto t0 = Clock::now();
   std::size_t i = 0;
-  for (auto _ : state) match(i++);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (auto _ : state) {
+    const auto a = Clock::now();
+    match(i++);
+    latency.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   stop = true;
   for (auto& h : helpers) h.join();
   if (writer.joinable()) writer.join();
+  std::sort(latency.begin(), latency.end());
   state.counters["qps"] = static_cast<double>(static_cast<long>(i) + helper_queries.load()) / seconds;
   state.counters["enrols_per_s"] = static_cast<double>(writes.load()) / seconds;
+  if (!latency.empty()) {
+    state.counters["p99_us"] = latency[latency.size() * 99 / 100];
+    state.counters["max_us"] = latency.back();
+  }
 }
 
 void BM_SharedGalleryMatch(benchmark::State& state) {
@@ -227,13 +246,13 @@ void BM_GalleryCopyEnrol(benchmark::State& state) {
 
 BENCHMARK(BM_SharedGalleryMatch)
     ->Name("shared_gallery_match")
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 BENCHMARK(BM_GalleryMatch)->Name("gallery_match")->Args({1, 0})->Args({2, 0})->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_LockedGalleryMatch)
     ->Name("locked_gallery_match")
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 BENCHMARK(BM_SharedGalleryEnrol)->Name("shared_gallery_enrol")->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);

@@ -241,7 +241,7 @@ TEST(SharedGallery, CopyOnWriteSharingOfOtherGalleriesBuildsTheirIndexBeforePubl
 // The hammer: two threads match (each answer checked against brute force over the identities its
 // snapshot holds), one enrols identities three signatures at a time, one removes, one saves.
 TEST(SharedGallery, SeveralThreadsMatchWhileOthersEnrolRemoveAndSaveAndEveryAnswerIsAConsistentSnapshot) {
-  constexpr int kIdentities = 120;
+  constexpr int kIdentities = 300;
   constexpr int kPerIdentity = 3;
   Shared g({}, {}, 8);
   std::atomic<bool> done{false};
