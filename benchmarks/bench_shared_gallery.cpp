@@ -249,7 +249,12 @@ BENCHMARK(BM_SharedGalleryMatch)
     ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
-BENCHMARK(BM_GalleryMatch)->Name("gallery_match")->Args({1, 0})->Args({2, 0})->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GalleryMatch)
+    ->Name("gallery_match")
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK(BM_LockedGalleryMatch)
     ->Name("locked_gallery_match")
     ->ArgsProduct({{1, 2}, {0, 1, 2}})
@@ -258,4 +263,8 @@ BENCHMARK(BM_LockedGalleryMatch)
 BENCHMARK(BM_SharedGalleryEnrol)->Name("shared_gallery_enrol")->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SharedGallerySnapshot)->Name("shared_gallery_snapshot")->Arg(1000)->Arg(100000);
 BENCHMARK(BM_GalleryCopyEnrol)->Name("gallery_copy_enrol")->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SharedGalleryToGallery)->Name("shared_gallery_to_gallery")->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SharedGalleryToGallery)
+    ->Name("shared_gallery_to_gallery")
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);

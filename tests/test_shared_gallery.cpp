@@ -11,8 +11,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "reid/io/gallery_file.hpp"
@@ -51,7 +54,8 @@ void expect_same_scores(const reid::IdentityScores& a, const reid::IdentityScore
   ASSERT_EQ(a.status, b.status) << where;
   ASSERT_EQ(a.ids, b.ids) << where;
   ASSERT_EQ(a.scores.size(), b.scores.size()) << where;
-  for (std::size_t i = 0; i < a.scores.size(); ++i) EXPECT_EQ(a.scores[i], b.scores[i]) << where << " identity " << a.ids[i];
+  for (std::size_t i = 0; i < a.scores.size(); ++i)
+    EXPECT_EQ(a.scores[i], b.scores[i]) << where << " identity " << a.ids[i];
 }
 
 template <class T>
@@ -108,7 +112,6 @@ TEST(SharedGallery, RefusesWhatGalleryRefusesAndPublishesNothingThen) {
   const auto before = g.snapshot();
   EXPECT_EQ(g.enrol(2, reid::Signature<float, JS>(kDims)), reid::Status::kNoUsableJoints);
   EXPECT_EQ(g.enrol(2, make_sig<float>(2, 0, kDims + 1)), reid::Status::kLengthMismatch);
-  auto nan = make_sig<float>(2, 0);
   reid::Signature<float, JS> bad(kDims);
   std::vector<float> row(kDims, std::numeric_limits<float>::quiet_NaN());
   bad.push_row(0, row.data());
@@ -142,6 +145,34 @@ TEST(SharedGallery, ABatchedUpdateIsOnePublicationAndReadersSeeNoneOfItUntilThen
   EXPECT_EQ(after->version(), before->version() + 1) << "one update, one publication";
   EXPECT_EQ(after->identity_ids(), (std::vector<reid::IdentityId>{2, 3}));
   EXPECT_EQ(before->identity_ids(), (std::vector<reid::IdentityId>{1})) << "an old snapshot changed";
+}
+
+TEST(SharedGallery, AnUpdateThatThrowsPublishesNothingAndLaterUpdatesAreExact) {
+  Shared g({}, {}, 4);
+  G plain;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(g.enrol(i, make_sig<float>(i, 0)), reid::Status::kOk);
+    ASSERT_EQ(plain.enrol(i, make_sig<float>(i, 0)), reid::Status::kOk);
+  }
+  const auto before = g.snapshot();
+  // The throwing update writes the free slots of the last segment and opens a new one.
+  EXPECT_THROW(g.update([&](Shared::Builder& b) {
+    for (int i = 10; i < 16; ++i) ASSERT_EQ(b.enrol(i, make_sig<float>(i, 0)), reid::Status::kOk);
+    (void)b.remove(1);
+    throw std::runtime_error("camera lost");
+  }),
+               std::runtime_error);
+  EXPECT_EQ(g.snapshot(), before);
+  // The slots it wrote are reused: scores stay exactly those of a Gallery with the same changes.
+  for (int i = 20; i < 26; ++i) {
+    ASSERT_EQ(g.enrol(i, make_sig<float>(i, 1)), reid::Status::kOk);
+    ASSERT_EQ(plain.enrol(i, make_sig<float>(i, 1)), reid::Status::kOk);
+  }
+  ASSERT_EQ(g.remove(0), plain.remove(0));
+  for (int p = 0; p < 4; ++p) {
+    const auto probe = make_sig<float>(60 + p, p);
+    expect_same_scores<float>(g.match(probe), plain.match(probe), "after a thrown update");
+  }
 }
 
 TEST(SharedGallery, AnEnrolmentSharesTheRowsOfEarlierSignaturesInsteadOfCopyingThem) {

@@ -14,8 +14,10 @@
 //
 // SharedGallery<G> for any other copyable gallery G (FlannGallery, RatioTestGallery, PcmGallery,
 // ...) is copy-on-write: each update copies the whole gallery, applies the changes to the copy and
-// publishes it, after calling G::build() when G has one (FlannGallery's index is then built once,
-// by the writer, before any reader sees the snapshot, so no match waits on the index mutex).
+// publishes it, after calling G::build() when G has one. For FlannGallery that means every update
+// copies the rows and rebuilds the index (the copy drops it), on the writer's thread, before any
+// reader sees the snapshot, so no match waits on the index mutex; batch changes with update(f) to
+// pay for one rebuild per batch, not per enrolment.
 
 #include <algorithm>
 #include <cmath>
@@ -153,8 +155,10 @@ class SharedGallery {
 ///
 /// What a reader can wait for: the mutex around the pointer copy in snapshot() (held by another
 /// thread for one reference-count increment or one pointer swap). Never an enrolment, removal,
-/// compaction, save or the freeing of an old snapshot. Writers wait for each other (one writer
-/// mutex), never for readers.
+/// compaction or save. Writers wait for each other (one writer mutex), never for readers. The
+/// one piece of writer-made work a reader can run: the thread that drops the last reference to
+/// an old snapshot frees it, with the segments only it held (after a compaction); keep snapshots
+/// short-lived or drop them off the hot path.
 ///
 /// Thread safety: every member function may be called concurrently from any number of threads;
 /// Snapshot is immutable and all its members are const.
@@ -276,6 +280,7 @@ class SharedGallery<Gallery<T, JS, Dist>> {
 
   /// The changes of one update(), published together. enrol and remove behave as Gallery's
   /// (same refusals, same identity order) and are visible to later calls of the same Builder.
+  /// Thread safety: lives only inside update(f), on the writer's thread; not copyable.
   class Builder {
    public:
     /// As Gallery::enrol: refuses (kNoUsableJoints) an empty signature, (kLengthMismatch) a row
@@ -333,6 +338,9 @@ class SharedGallery<Gallery<T, JS, Dist>> {
     }
     /// The state as it will be published (read-only).
     [[nodiscard]] const Snapshot& view() const noexcept { return s_; }
+
+    Builder(const Builder&) = delete;
+    Builder& operator=(const Builder&) = delete;
 
    private:
     friend class SharedGallery;
@@ -400,8 +408,7 @@ class SharedGallery<Gallery<T, JS, Dist>> {
 
   /// An empty gallery. `segment_capacity` (>= 1) is the number of signatures per segment: larger
   /// means fewer segment pointers per snapshot, smaller means less preallocated room in the last one.
-  explicit SharedGallery(Setting s = Setting{}, Dist d = Dist{},
-                         std::size_t segment_capacity = kDefaultSegmentCapacity)
+  explicit SharedGallery(Setting s = Setting{}, Dist d = Dist{}, std::size_t segment_capacity = kDefaultSegmentCapacity)
       : capacity_(segment_capacity == 0 ? 1 : segment_capacity), slot_(make_empty(s, d)) {}
 
   /// A shared gallery holding `g`'s signatures in its order (e.g. one from io::load_gallery).
