@@ -137,9 +137,9 @@ class SharedGallery {
   std::mutex writer_;
 };
 
-/// Sharing of a brute-force Gallery<T, JS, Dist> without copying rows: matching is `const`, lock
-/// free apart from one pointer copy, and safe from any number of threads while other threads
-/// enrol and remove identities.
+/// Sharing of a brute-force Gallery<T, JS, Dist> without copying rows: matching is `const`, takes
+/// no lock but the one around a pointer copy, and is safe from any number of threads while other
+/// threads enrol and remove identities.
 ///
 /// Scheme. The current state is an immutable Snapshot published through one pointer. An update
 /// (enrol, remove, or several changes in one update(f) call) builds a new Snapshot from the
@@ -149,8 +149,8 @@ class SharedGallery {
 /// and publishes a snapshot whose count includes it, so it copies the segment list and the
 /// identity tables (O(identities + segments) words), not rows. A removal marks the identity's key
 /// dead in the new snapshot's table (matching skips its rows); segments at least half dead are
-/// rewritten with their live rows only, so dead rows never exceed the live ones per segment and
-/// the copying is amortised over the removed signatures. Old snapshots (and the segments only
+/// rewritten with their live rows only, so after every publication each segment holds fewer dead
+/// slots than live ones, and the copying is amortised over the removed signatures. Old snapshots (and the segments only
 /// they use) are freed when the last reader drops them.
 ///
 /// What a reader can wait for: the mutex around the pointer copy in snapshot() (held by another
