@@ -13,7 +13,7 @@ cmake_minimum_required(VERSION 3.16)
 set(reid_layer_ranks
     core=0
     keypoints=1 descriptors=1 descriptors3d=1 distances=1 joints=1 matching=1 aggregators=1 eval=1 pipeline=1
-    pcm=1 registration=1 search=1 stream=1
+    pcm=1 registration=1 search=1 stream=1 runtime=1
     opencv=2 flann=2 pcl=2
     io=3 synth=3 datasets=3
     bench=4

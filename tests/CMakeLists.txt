@@ -291,7 +291,7 @@ if(TARGET reid::opencv AND TARGET reid::flann)
 endif()
 
 # Steady-state allocations, counted through a replaced global operator new (its own program).
-reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
+reid_test(test_alloc SOURCES test_alloc.cpp test_alloc_stream.cpp LIBS reid::reid)
 # The replaced operator delete frees what the replaced operator new took from malloc; at -O1 (the
 # sanitizer presets) g++ 12 inlines it into GoogleTest's `delete test` and flags the free as mismatched.
 # Every unit that includes tests/support/allocation_counter.hpp.
@@ -303,6 +303,7 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
 # program so it builds without the big test binaries. One source per line: several people add here.
 reid_test(test_robot SOURCES
           test_open_set.cpp
+          test_stream.cpp
           LIBS reid::reid)
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 
