@@ -15,6 +15,10 @@ endif()
 add_executable(custom_descriptor custom_descriptor.cpp)
 target_link_libraries(custom_descriptor PRIVATE reid::reid reid_warnings)
 
+# Streaming re-identification replayed on the demo and on UTKinect skeletons (core only).
+add_executable(reid_stream reid_stream.cpp)
+target_link_libraries(reid_stream PRIVATE reid::reid reid_warnings)
+
 
 # The benchmark matrix (reid/bench/): only with Google Benchmark, FLANN (its galleries) and OpenCV (the
 # dataset kinds of reid_eval it reads). One translation unit per descriptor family (bench/*.cpp), so

@@ -319,6 +319,14 @@ elseif(TARGET reid_eval)
   set_tests_properties(cli.reid_eval_pcm PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
+# reid_stream end to end (streaming decisions on the demo and UTKinect, parameter-file errors).
+if(TARGET reid_stream)
+  add_test(NAME cli.reid_stream COMMAND ${CMAKE_COMMAND} -DREID_STREAM=$<TARGET_FILE:reid_stream>
+                                        -DUTKINECT=${REID_DATA_DIR}/utkinect-joints -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_stream
+                                        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_stream.cmake)
+  set_tests_properties(cli.reid_stream PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+
 # C++20: the same headers, with the policy traits as concepts.
 reid_test(test_cxx20 SOURCES test_cxx20.cpp LIBS reid::reid)
 set_target_properties(test_cxx20 PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
