@@ -139,20 +139,21 @@ int replay(Policy& policy, const reid::io::StreamConfig& cfg,
                   a.voters);
       if (every_frame) {
         std::printf(" | frame: %s", o.status == reid::Status::kOk ? std::string(to_string(o.frame.outcome)).c_str()
-                                                                   : reid::to_string(o.status));
+                                                                  : reid::to_string(o.status));
         if (o.frame.nearest)
-          std::printf(" nearest %lld at %.3f, second %.3f", static_cast<long long>(*o.frame.nearest),
-                      o.frame.distance, o.frame.second);
+          std::printf(" nearest %lld at %.3f, second %.3f", static_cast<long long>(*o.frame.nearest), o.frame.distance,
+                      o.frame.second);
       }
       std::printf("\n");
     }
   }
   for (const auto& [track, log] : logs) {
-    std::printf("summary track=%lld truth=%s final=%s right_from_frame=%d ever_named=%s frames=%d failed=%d "
-                "decisions right=%d wrong=%d unknown=%d\n",
-                static_cast<long long>(track), log.truth ? std::to_string(*log.truth).c_str() : "stranger",
-                log.final_id ? std::to_string(*log.final_id).c_str() : "unknown", log.right_from,
-                log.ever_named ? "yes" : "no", log.frames, log.failed, log.right, log.wrong, log.unknown);
+    std::printf(
+        "summary track=%lld truth=%s final=%s right_from_frame=%d ever_named=%s frames=%d failed=%d "
+        "decisions right=%d wrong=%d unknown=%d\n",
+        static_cast<long long>(track), log.truth ? std::to_string(*log.truth).c_str() : "stranger",
+        log.final_id ? std::to_string(*log.final_id).c_str() : "unknown", log.right_from, log.ever_named ? "yes" : "no",
+        log.frames, log.failed, log.right, log.wrong, log.unknown);
   }
   return 0;
 }
@@ -184,9 +185,8 @@ int main(int argc, char** argv) {
   bool every_frame = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    const auto value = [&](const char* name) -> std::optional<std::string> {
+    const auto value = [&]() -> std::optional<std::string> {
       if (i + 1 >= argc) return std::nullopt;
-      (void)name;
       return std::string(argv[++i]);
     };
     if (a == "--demo") {
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     } else if (a == "--help" || a == "-h") {
       return usage(nullptr);
     } else if (a == "--config" || a == "--pipeline" || a == "--utkinect") {
-      const auto v = value(a.c_str());
+      const auto v = value();
       if (!v) return usage((a + " needs a value").c_str());
       (a == "--config" ? config_path : a == "--pipeline" ? pipeline : utkinect) = *v;
     } else {
@@ -214,10 +214,11 @@ int main(int argc, char** argv) {
   if (pipeline) cfg.pipeline = *pipeline;
   if (!cfg.gallery.empty())
     std::printf("note: gallery '%s' not loaded (reid_stream enrols from the replayed data)\n", cfg.gallery.c_str());
-  std::printf("pipeline %s, max_distance %g, min_margin %g, history %d frames, timeout %g s, min_votes %d, "
-              "min_share %g\n",
-              cfg.pipeline.c_str(), static_cast<double>(cfg.max_distance), static_cast<double>(cfg.min_margin),
-              cfg.history_frames, cfg.track_timeout, cfg.min_votes, static_cast<double>(cfg.min_share));
+  std::printf(
+      "pipeline %s, max_distance %g, min_margin %g, history %d frames, timeout %g s, min_votes %d, "
+      "min_share %g\n",
+      cfg.pipeline.c_str(), static_cast<double>(cfg.max_distance), static_cast<double>(cfg.min_margin),
+      cfg.history_frames, cfg.track_timeout, cfg.min_votes, static_cast<double>(cfg.min_share));
 
   std::vector<std::pair<reid::IdentityId, std::vector<reid::Frame<JS>>>> gallery;
   std::vector<Step> steps;
@@ -309,8 +310,10 @@ int main(int argc, char** argv) {
   const auto choice = reid::runtime::with_pipeline<JS>(cfg.pipeline, [&](auto& policy) {
     using P = std::decay_t<decltype(policy)>;
     if (P::kNeedsImages && !needs_images) {
-      std::fprintf(stderr, "reid_stream: pipeline '%s' needs colour images; the UTKinect files have skeletons only "
-                           "(use pipeline: skeleton)\n", cfg.pipeline.c_str());
+      std::fprintf(stderr,
+                   "reid_stream: pipeline '%s' needs colour images; the UTKinect files have skeletons only "
+                   "(use pipeline: skeleton)\n",
+                   cfg.pipeline.c_str());
       rc = 2;
       return;
     }

@@ -352,6 +352,36 @@ TEST(StreamPolicies, SkeletonTrackEnrolledThenRecognised) {
   }
 }
 
+/// A caller's own gallery type (as a shared gallery would be): only enrol(id, sig) and
+/// match(probe, scores) const, here counting the calls around a reid::Gallery.
+struct WrappedGallery {
+  reid::Gallery<float, reid::KinectV1> inner;
+  int enrolled = 0;
+  mutable int matched = 0;
+  reid::Status enrol(reid::IdentityId id, reid::Signature<float, reid::KinectV1> sig) {
+    ++enrolled;
+    return inner.enrol(id, std::move(sig));
+  }
+  reid::Status match(const reid::Signature<float, reid::KinectV1>& probe, reid::IdentityScores& out) const {
+    ++matched;
+    return inner.match(probe, out);
+  }
+};
+
+TEST(StreamPolicies, TheGalleryIsTheCallersOwnTypeWithEnrolAndMatch) {
+  WrappedGallery g;
+  reid::stream::Reidentifier<SpsSift, WrappedGallery> re(g);
+  for (int i = 0; i < 3; ++i) (void)re.observe(1, view(demo().frame(2, reid::synth::SequenceKind::kGallery, i)));
+  ASSERT_EQ(re.enrol_track(1, 2), reid::Status::kOk);
+  EXPECT_EQ(g.enrolled, 3);
+  EXPECT_EQ(g.inner.identities(), 1u);
+  const int before = g.matched;
+  const auto o = re.observe(2, view(demo().frame(2, reid::synth::SequenceKind::kGallery, 5)));
+  EXPECT_EQ(g.matched, before + 1);  // one match per frame, through the caller's gallery
+  ASSERT_TRUE(o.frame.known());
+  EXPECT_EQ(*o.frame.id, 2);
+}
+
 template <class Policy>
 void expect_failed_frames_give_a_status(const Policy& policy) {
   auto gallery = policy.make_gallery();
@@ -472,11 +502,13 @@ void expect_config_error(const std::string& text, const std::string& what) {
 TEST(StreamConfig, ErrorsNameTheFileTheLineAndWhatWasWrong) {
   expect_config_error("pipeline: sps-sift\nthreshold: 3\n",
                       "node.yaml:2: unknown key 'threshold'; keys: pipeline, max_distance, min_margin");
-  expect_config_error("\n\nmax_distance: far\n", "node.yaml:3: max_distance: expected a non-negative number or .inf, got 'far'");
+  expect_config_error("\n\nmax_distance: far\n",
+                      "node.yaml:3: max_distance: expected a non-negative number or .inf, got 'far'");
   expect_config_error("max_distance: -1\n", "node.yaml:1: max_distance: expected a non-negative number");
   expect_config_error("min_margin: 1.5\n", "node.yaml:1: min_margin: expected a number in [0, 1], got '1.5'");
   expect_config_error("min_share: nan\n", "node.yaml:1: min_share: expected a number in [0, 1]");
-  expect_config_error("history_frames: 2.5\n", "node.yaml:1: history_frames: expected a whole number in [1, 100000], got '2.5'");
+  expect_config_error("history_frames: 2.5\n",
+                      "node.yaml:1: history_frames: expected a whole number in [1, 100000], got '2.5'");
   expect_config_error("history_frames: 0\n", "node.yaml:1: history_frames: expected a whole number in [1, 100000]");
   expect_config_error("pipeline: sps-nothing\n", "node.yaml:1: unknown pipeline 'sps-nothing'; pipelines: sps-sift, ");
   expect_config_error("min_votes: 3\nmin_votes: 4\n", "node.yaml:2: key 'min_votes' given twice");

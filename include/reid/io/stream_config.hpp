@@ -44,15 +44,15 @@ namespace reid::io {
 /// A streaming re-identifier's configuration (defaults as stream::Setting's).
 /// A plain value type: safe to share between threads.
 struct StreamConfig {
-  std::string pipeline = "sps-sift";  ///< one of runtime::kPipelineNames
-  float max_distance = std::numeric_limits<float>::infinity();  ///< OpenSetRule::max_distance
-  float min_margin = 0.f;                                       ///< OpenSetRule::min_margin
-  int history_frames = 30;                                      ///< stream::Setting::history_frames
+  std::string pipeline = "sps-sift";                                 ///< one of runtime::kPipelineNames
+  float max_distance = std::numeric_limits<float>::infinity();       ///< OpenSetRule::max_distance
+  float min_margin = 0.f;                                            ///< OpenSetRule::min_margin
+  int history_frames = 30;                                           ///< stream::Setting::history_frames
   double history_seconds = std::numeric_limits<double>::infinity();  ///< stream::Setting::history_seconds
-  double track_timeout = 2.0;                                   ///< stream::Setting::track_timeout_s
-  int min_votes = 3;                                            ///< stream::Setting::min_votes
-  float min_share = 0.5f;                                       ///< stream::Setting::min_share
-  std::string gallery;  ///< gallery file path; empty: none given
+  double track_timeout = 2.0;                                        ///< stream::Setting::track_timeout_s
+  int min_votes = 3;                                                 ///< stream::Setting::min_votes
+  float min_share = 0.5f;                                            ///< stream::Setting::min_share
+  std::string gallery;                                               ///< gallery file path; empty: none given
 
   /// The stream::Setting these values give.
   [[nodiscard]] stream::Setting stream_setting() const noexcept {
@@ -69,9 +69,9 @@ struct StreamConfig {
 };
 
 /// The keys read_stream_config knows, in the order the messages list them.
-inline constexpr std::string_view kStreamConfigKeys[] = {
-    "pipeline", "max_distance", "min_margin", "history_frames", "history_seconds",
-    "track_timeout", "min_votes", "min_share", "gallery"};
+inline constexpr std::string_view kStreamConfigKeys[] = {"pipeline",       "max_distance",    "min_margin",
+                                                         "history_frames", "history_seconds", "track_timeout",
+                                                         "min_votes",      "min_share",       "gallery"};
 
 namespace detail {
 

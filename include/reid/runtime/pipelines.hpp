@@ -47,8 +47,8 @@ using SkeletonPolicy = stream::SkeletonStream<JS>;
 
 /// The names with_pipeline knows, in the order --help lists them.
 inline constexpr std::array<std::string_view, 13> kPipelineNames = {
-    "sps-sift",  "sps-sift-nhf", "sps-sift-aj", "sps-sift-aj-nhf", "sps-surf", "sps-surf-aj", "sps-brief",
-    "sps-brief-aj", "sps-orb",   "sps-orb-aj",  "sps-freak",       "sps-freak-aj", "skeleton"};
+    "sps-sift",     "sps-sift-nhf", "sps-sift-aj", "sps-sift-aj-nhf", "sps-surf",     "sps-surf-aj", "sps-brief",
+    "sps-brief-aj", "sps-orb",      "sps-orb-aj",  "sps-freak",       "sps-freak-aj", "skeleton"};
 
 /// Whether `name` is one of kPipelineNames.
 [[nodiscard]] constexpr bool is_pipeline(std::string_view name) noexcept {
@@ -68,7 +68,7 @@ inline constexpr std::array<std::string_view, 13> kPipelineNames = {
 }
 
 /// What with_pipeline did: `ok` when `name` was known and f ran; `error` says why not.
-/// A plain value type.
+/// A plain value type: safe to share between threads.
 struct Choice {
   bool ok = false;
   std::string error;  ///< "unknown pipeline 'x'; pipelines: sps-sift, ..." when !ok
@@ -89,6 +89,7 @@ Choice run_with(F& f) {
 /// of the table, so it must compile for each (use `if constexpr (P::kNeedsImages)` for what
 /// differs); its return value is ignored (capture results). An unknown name calls nothing and
 /// returns the error listing the names. Exceptions of f pass through.
+/// Thread safety: keeps no state; safe to call from several threads at once (f's own business aside).
 template <class JS, class F>
 [[nodiscard]] Choice with_pipeline(std::string_view name, F&& f) {
   // The one dispatch: one line per entry of kPipelineNames, in the same order.

@@ -94,7 +94,7 @@ struct SkeletonStream {
   Desc descriptor;
   /// Refuse skeletons that are not in metres with y down (kImplausibleScale, reid::check_skeleton_scale).
   bool check_scale = true;
-  ScaleLimits scale_limits;  ///< the limits of that check
+  ScaleLimits scale_limits;                        ///< the limits of that check
   typename gallery_type::Setting gallery_setting;  ///< what make_gallery() configures
 
   /// The descriptor of the frame's skeleton: kNoSkeleton without one, kImplausibleScale,

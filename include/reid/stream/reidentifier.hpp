@@ -48,7 +48,7 @@ using TrackId = std::int64_t;
 /// by time (only end_track() forgets them).
 inline constexpr double kNoStamp = std::numeric_limits<double>::quiet_NaN();
 
-/// Flat settings of a Reidentifier, with defaults. A plain value type.
+/// Flat settings of a Reidentifier, with defaults. A plain value type: safe to share between threads.
 struct Setting {
   /// The open-set rule of a frame's answer (matching/open_set.hpp); the default accepts every
   /// finite nearest identity.
@@ -69,11 +69,11 @@ struct Setting {
 
 /// Why a track answer is what it is.
 enum class TrackOutcome : std::uint8_t {
-  kKnown,           ///< the leading identity passed every track-level test
-  kNoVotes,         ///< no frame of the window voted (every frame failed or the gallery is empty)
-  kTooFewVotes,     ///< fewer votes than Setting::min_votes
-  kUnknownMajority, ///< "unknown" has at least as many votes as the leading identity
-  kSplitVote,       ///< another identity has as many votes, or the leader's share is below min_share
+  kKnown,            ///< the leading identity passed every track-level test
+  kNoVotes,          ///< no frame of the window voted (every frame failed or the gallery is empty)
+  kTooFewVotes,      ///< fewer votes than Setting::min_votes
+  kUnknownMajority,  ///< "unknown" has at least as many votes as the leading identity
+  kSplitVote,        ///< another identity has as many votes, or the leader's share is below min_share
 };
 
 /// A short English description of a track outcome, for messages.
@@ -111,7 +111,7 @@ struct TrackAnswer {
   [[nodiscard]] bool known() const noexcept { return outcome == TrackOutcome::kKnown; }
 };
 
-/// What observe() says about one frame. A plain value type.
+/// What observe() says about one frame. A plain value type: safe to share between threads.
 struct Observation {
   TrackId track = 0;
   /// kOk, or why the frame gave no answer: the policy's describe status (kNoSkeleton,
@@ -265,7 +265,8 @@ class Reidentifier {
   }
   /// How many tracks are kept.
   [[nodiscard]] std::size_t tracks() const noexcept {
-    return static_cast<std::size_t>(std::count_if(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; }));
+    return static_cast<std::size_t>(
+        std::count_if(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; }));
   }
   /// Probes kept for track `track` (0 when there is no such track).
   [[nodiscard]] std::size_t kept_probes(TrackId track) const noexcept {
@@ -282,8 +283,8 @@ class Reidentifier {
   struct Slot {
     probe_type probe;
     double stamp = kNoStamp;
-    bool voted = false;                 // the frame matched and answered (known or unknown)
-    std::optional<IdentityId> vote;     // its accepted identity; empty: unknown
+    bool voted = false;              // the frame matched and answered (known or unknown)
+    std::optional<IdentityId> vote;  // its accepted identity; empty: unknown
     float distance = std::numeric_limits<float>::infinity();
   };
   struct Track {
