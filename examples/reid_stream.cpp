@@ -22,6 +22,7 @@
 // Output: one line per changed decision, "forgotten" lines for expired tracks, and one
 // "summary" line per track (truth, final decision, the frame from which it was right).
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -111,12 +112,15 @@ int replay(Policy& policy, const reid::io::StreamConfig& cfg,
   }
   reid::stream::Reidentifier<Policy> re(gallery, policy, cfg.stream_setting());
   std::map<TrackId, TrackLog> logs;
+  double observe_ms = 0.0;
   for (const Step& s : steps) {
     (void)re.expire(s.stamp, [&](TrackId t) {
       std::printf("t=%.3f track %lld forgotten (not seen for %.1f s)\n", s.stamp, static_cast<long long>(t),
                   cfg.track_timeout);
     });
+    const auto t0 = std::chrono::steady_clock::now();
     const auto o = re.observe(s.track, s.frame, s.stamp);
+    observe_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     TrackLog& log = logs[s.track];
     log.truth = truth.at(s.track);
     ++log.frames;
@@ -147,6 +151,8 @@ int replay(Policy& policy, const reid::io::StreamConfig& cfg,
       std::printf("\n");
     }
   }
+  std::printf("observed %zu frames in %.1f ms (%.3f ms a frame: describe, match, vote)\n", steps.size(), observe_ms,
+              steps.empty() ? 0.0 : observe_ms / static_cast<double>(steps.size()));
   for (const auto& [track, log] : logs) {
     std::printf(
         "summary track=%lld truth=%s final=%s right_from_frame=%d ever_named=%s frames=%d failed=%d "
