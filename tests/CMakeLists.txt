@@ -291,7 +291,7 @@ if(TARGET reid::opencv AND TARGET reid::flann)
 endif()
 
 # Steady-state allocations, counted through a replaced global operator new (its own program).
-reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
+reid_test(test_alloc SOURCES test_alloc.cpp test_alloc_stream.cpp LIBS reid::reid)
 # The replaced operator delete frees what the replaced operator new took from malloc; at -O1 (the
 # sanitizer presets) g++ 12 inlines it into GoogleTest's `delete test` and flags the free as mismatched.
 # Every unit that includes tests/support/allocation_counter.hpp.
@@ -303,6 +303,7 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
 # program so it builds without the big test binaries. One source per line: several people add here.
 reid_test(test_robot SOURCES
           test_open_set.cpp
+          test_stream.cpp
           LIBS reid::reid)
 reid_test(test_concurrency SOURCES test_concurrency.cpp test_shared_gallery.cpp LIBS reid::reid LABELS concurrency)
 
@@ -316,6 +317,14 @@ elseif(TARGET reid_eval)
   add_test(NAME cli.reid_eval_pcm COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval> -DCROPS=${REID_DATA_DIR}/caviar4reid
                                           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_pcm -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval_pcm.cmake)
   set_tests_properties(cli.reid_eval_pcm PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+
+# reid_stream end to end (streaming decisions on the demo and UTKinect, parameter-file errors).
+if(TARGET reid_stream)
+  add_test(NAME cli.reid_stream COMMAND ${CMAKE_COMMAND} -DREID_STREAM=$<TARGET_FILE:reid_stream>
+                                        -DUTKINECT=${REID_DATA_DIR}/utkinect-joints -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_stream
+                                        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_stream.cmake)
+  set_tests_properties(cli.reid_stream PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
 # C++20: the same headers, with the policy traits as concepts.
