@@ -24,10 +24,12 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "reid/core/assert.hpp"
+#include "reid/core/config_name.hpp"
 #include "reid/core/image_view.hpp"
 #include "reid/descriptors/detail/grey_patch.hpp"
 #include "reid/descriptors/detail/sift_histogram.hpp"
@@ -136,6 +138,16 @@ struct Sift {
     bool root = false;
   };
   Setting setting;
+
+  /// kName and every setting value that changes the rows, as gallery files record it
+  /// (reid::policy_config_name): a gallery of another grid radius or border is refused on load.
+  [[nodiscard]] std::string config_name() const {
+    return std::string(kName) + "{grid_radius_factor=" + config_number(setting.grid_radius_factor) +
+           ",describe_partial=" + (setting.describe_partial ? "1" : "0") +
+           ",border=" + std::to_string(static_cast<int>(setting.border)) +
+           ",share_patches=" + (setting.share_patches ? "1" : "0") +
+           ",min_gradient=" + config_number(setting.min_gradient) + ",root=" + (setting.root ? "1" : "0") + "}";
+  }
 
   /// The scale-space level of a keypoint of radius r (pixels); empty when r is not a finite
   /// positive number.

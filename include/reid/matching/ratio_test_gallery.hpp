@@ -163,6 +163,13 @@ class RatioTestGallery {
   [[nodiscard]] int dims() const noexcept { return dims_; }
   [[nodiscard]] const Setting& setting() const noexcept { return setting_; }
   [[nodiscard]] const Dist& distance() const noexcept { return dist_; }
+  /// The descriptors enrolled for the identity at `slot` (its index in identity_ids()), every set
+  /// packed in enrolment order, dims() elements per row (what io/gallery_file.hpp saves).
+  [[nodiscard]] const std::vector<T>& rows_of(std::size_t slot) const noexcept { return people_[slot].rows; }
+  /// The end (in rows, exclusive) of each set of the identity at `slot` within rows_of(slot).
+  [[nodiscard]] const std::vector<std::size_t>& set_ends_of(std::size_t slot) const noexcept {
+    return people_[slot].set_ends;
+  }
 
  private:
   /// One identity's descriptors, all sets packed; set i is rows [set_ends[i-1], set_ends[i]).

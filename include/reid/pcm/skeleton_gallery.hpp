@@ -98,6 +98,7 @@ class SkeletonGallery {
       owner_.push_back(slot);
     }
     seq_means_.push_back(mean);
+    seq_ends_.push_back(raw_.size());
     train();
     return Status::kOk;
   }
@@ -108,6 +109,13 @@ class SkeletonGallery {
   [[nodiscard]] std::size_t sequences() const noexcept { return seq_means_.size(); }
   /// Enrolled frames.
   [[nodiscard]] std::size_t frames() const noexcept { return raw_.size(); }
+  /// Every enrolled frame, in enrolment order (what io/gallery_file.hpp saves).
+  [[nodiscard]] const std::vector<Vector>& enrolled_frames() const noexcept { return raw_; }
+  /// The end (exclusive, an index into enrolled_frames()) of each enrolled sequence, in order.
+  [[nodiscard]] const std::vector<std::size_t>& sequence_ends() const noexcept { return seq_ends_; }
+  /// The identity of enrolled frame `i`.
+  [[nodiscard]] IdentityId frame_identity(std::size_t i) const noexcept { return ids_[owner_[i]]; }
+  [[nodiscard]] const Setting& setting() const noexcept { return setting_; }
   /// The projection applied before the Euclidean distance (K x D; the identity under kEuclidean).
   [[nodiscard]] const Eigen::MatrixXf& projection() const noexcept { return projection_; }
 
@@ -218,6 +226,7 @@ class SkeletonGallery {
   std::vector<Vector> raw_;         // every enrolled frame
   std::vector<std::size_t> owner_;  // identity slot of each frame
   std::vector<Eigen::Matrix<double, D, 1>> seq_means_;
+  std::vector<std::size_t> seq_ends_;  // end of each sequence in raw_
   Eigen::MatrixXd within_;  // sum over sequences of the centred frame scatter
   std::size_t within_frames_ = 0;
   Eigen::MatrixXf projection_, projected_;

@@ -4,12 +4,14 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/core/camera.hpp"
 #include "reid/core/concepts.hpp"
+#include "reid/core/config_name.hpp"
 #include "reid/core/error.hpp"
 #include "reid/core/frame.hpp"
 #include "reid/core/image_view.hpp"
@@ -201,6 +203,14 @@ class SpsPipelineImpl {
     else if (ex.signature.joints() < setting.min_joints)
       ex.status = Status::kTooFewJoints;
     return ex.status;
+  }
+
+  /// The configuration that makes this pipeline's signatures, as gallery files record it
+  /// (io/gallery_file.hpp): "sps(<keypoint source>,<descriptor>,<joint policy>,<distance>)", each
+  /// part reid::policy_config_name() of the policy (config_name(), else kName, else "unnamed").
+  [[nodiscard]] std::string config_name() const {
+    return "sps(" + policy_config_name(keypoints) + "," + policy_config_name(descriptor) + "," +
+           policy_config_name(joints) + "," + policy_config_name(distance) + ")";
   }
 
   /// An empty gallery configured for this pipeline's distance.

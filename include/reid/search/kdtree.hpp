@@ -61,6 +61,17 @@ class KdTree {
   /// Number of points in the tree (the finite input points).
   [[nodiscard]] std::size_t size() const noexcept { return index_.size(); }
   [[nodiscard]] bool empty() const noexcept { return index_.empty(); }
+  /// The points of the tree in the order they were given (the finite input points): building a
+  /// tree from them again gives this tree (how io/gallery_file.hpp saves a PCM model).
+  [[nodiscard]] std::vector<Eigen::Vector3f> input_points() const {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> order(index_.size());
+    for (std::size_t i = 0; i < index_.size(); ++i) order[i] = {index_[i], static_cast<std::uint32_t>(i)};
+    std::sort(order.begin(), order.end());
+    std::vector<Eigen::Vector3f> out;
+    out.reserve(order.size());
+    for (const auto& [input, tree] : order) out.push_back(points_[tree]);
+    return out;
+  }
 
   /// The nearest point within `max_distance` (inclusive) of q, or none (empty tree, q not finite,
   /// nothing that close). Ties go to the point met first, deterministically.

@@ -47,10 +47,13 @@ class ByteWriter {
     std::memcpy(&b, &v, 4);
     u32(b);
   }
+  /// A u16 length and the bytes (the caller keeps the length within what the reader allows).
   void str(std::string_view s) {
     u16(static_cast<std::uint16_t>(s.size()));
     out_.append(s);
   }
+  /// Four ASCII characters as they are (a section tag).
+  void tag(std::string_view t) { out_.append(t.substr(0, 4)); }
   [[nodiscard]] std::string& bytes() noexcept { return out_; }
 
  private:
@@ -106,16 +109,29 @@ class ByteReader {
     std::memcpy(&v, &u, 4);
     return v;
   }
-  std::string str(const char* what, bool allow_empty) {
+  /// A u16 length (at most `max_len`, 0 only when `allow_empty`) and that many bytes: printable
+  /// ASCII, or with `utf8` any byte but the C0 controls and DEL (names of people).
+  std::string str(const char* what, bool allow_empty, std::size_t max_len = 255, bool utf8 = false) {
     const auto n = static_cast<std::size_t>(le(2, what));
-    if (n > 255 || (n == 0 && !allow_empty))
-      fail(std::string(what) + ": length " + std::to_string(n) + " (expected 1..255)");
+    if (n > max_len || (n == 0 && !allow_empty))
+      fail(std::string(what) + ": length " + std::to_string(n) + " (expected " + (allow_empty ? "0" : "1") + ".." +
+           std::to_string(max_len) + ")");
     need(n, what);
     std::string s(b_.substr(pos_, n));
-    for (char c : s)
-      if (c < 0x20 || c > 0x7e) fail(std::string(what) + ": not printable ASCII: " + quote(s));
+    for (char c : s) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f || (!utf8 && u > 0x7e))
+        fail(std::string(what) + ": " + (utf8 ? "a control character in " : "not printable ASCII: ") + quote(s));
+    }
     pos_ += n;
     return s;
+  }
+  /// The next `n` bytes as a view (bounds-checked).
+  std::string_view view(std::size_t n, const char* what) {
+    need(n, what);
+    const std::string_view v = b_.substr(pos_, n);
+    pos_ += n;
+    return v;
   }
 
  private:
@@ -129,10 +145,14 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
-[[nodiscard]] inline bool printable_name(std::string_view s, bool allow_empty) noexcept {
-  if (s.size() > 255 || (s.empty() && !allow_empty)) return false;
-  for (char c : s)
-    if (c < 0x20 || c > 0x7e) return false;
+/// Whether ByteReader::str(what, allow_empty, max_len, utf8) would read `s` back.
+[[nodiscard]] inline bool printable_name(std::string_view s, bool allow_empty, std::size_t max_len = 255,
+                                         bool utf8 = false) noexcept {
+  if (s.size() > max_len || (s.empty() && !allow_empty)) return false;
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f || (!utf8 && u > 0x7e)) return false;
+  }
   return true;
 }
 

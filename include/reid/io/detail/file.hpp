@@ -3,8 +3,8 @@
 #pragma once
 
 // File-system plumbing of reid::io: refusing paths the C library would silently shorten,
-// reading a stream in bounded pieces, and replacing a file through an exclusively created
-// temporary (POSIX open with O_CREAT | O_EXCL | O_NOFOLLOW) and a rename.
+// reading a stream in bounded pieces, and replacing a file durably through an exclusively created
+// temporary (POSIX open with O_CREAT | O_EXCL | O_NOFOLLOW), fsync, a rename and a directory fsync.
 // Every failure is a reid::Error naming the file and the operating system's reason.
 
 #include <algorithm>
@@ -99,21 +99,48 @@ inline void read_bounded_or_throw(std::istream& in, std::string& out, const std:
 /// The operating system's text for an errno value.
 [[nodiscard]] inline std::string errno_text(int e) { return std::system_category().message(e); }
 
-/// Writes `bytes` to a new file in the directory of `path` and renames it over `path`, so that a
-/// failed or interrupted write never leaves a truncated file under the real name. The temporary
-/// "<name>.tmp-<pid>-<n>" is created exclusively (O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-/// mode 0644 before the umask): a file, directory or symbolic link already there under such a
-/// name is never written through, another name is tried instead. rename() replaces a symbolic
-/// link at `path` rather than following it. Every write and the close are checked; the reason
-/// (errno, captured before any clean-up) is in the message, and the temporary is removed on failure.
-/// Not fsync'ed: a crash of the machine (not of the program) may lose the new content; durability
-/// is for a later change. The new file gets mode 0644 & ~umask, not the old file's mode.
+/// Test seam of replace_file (detail: not public API). When set (per thread), the step whose
+/// field is non-zero fails with that errno instead of calling the system, so tests provoke the
+/// failures no real file system gives on demand (a full disk, a failing fsync).
+/// Thread safety: thread_local; each thread sees only its own.
+struct ReplaceFileFaults {
+  int write = 0;      ///< errno of the write of the temporary
+  int fsync = 0;      ///< errno of fsync of the temporary
+  int close = 0;      ///< errno of close of the temporary
+  int rename = 0;     ///< errno of the rename over the target
+  int dir_fsync = 0;  ///< errno of fsync of the directory after the rename
+};
+inline ReplaceFileFaults*& replace_file_faults() noexcept {
+  thread_local ReplaceFileFaults* faults = nullptr;
+  return faults;
+}
+
+/// Writes `bytes` to a new file in the directory of `path`, flushes it to the disk and renames it
+/// over `path`, then flushes the directory, so that a failed or interrupted save never leaves a
+/// truncated file under the real name. Steps:
+///  1. the temporary "<name>.tmp-<pid>-<n>-<salt>" is created exclusively (O_CREAT | O_EXCL |
+///     O_NOFOLLOW | O_CLOEXEC, mode 0644 before the umask): a file, directory or symbolic link
+///     already there under such a name is never written through, another name is tried instead;
+///  2. every byte is written, then fsync(2) (the data and the size are on the disk) and close;
+///  3. rename(2) over `path` (atomic; a symbolic link at `path` is replaced, not followed);
+///  4. the directory is opened and fsync'ed, so the rename itself is on the disk.
+/// Power cut: before step 3 completes, `path` holds the old file (or nothing, if there was none)
+/// and an orphan temporary may stay behind (never read by the loaders, safe to delete); after
+/// it, `path` holds the old or the new file, whole, never a mixture: the new file's data was
+/// flushed before the rename, and the rename is atomic on POSIX file systems. Once step 4 has
+/// returned, it is the new file.
+/// Every failure is a reid::Error naming `path`, the step and the operating system's reason
+/// (errno, captured before any clean-up). In steps 1-3 the temporary is removed and `path` is
+/// untouched; a failure in step 4 says that the new file is in place but its rename may not
+/// survive a power cut. The new file gets mode 0644 & ~umask, not the old file's mode.
 inline void replace_file(const std::filesystem::path& path, std::string_view bytes) {
   refuse_nul(path);
   const std::string where = path.string();
   const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   const std::string name = path.filename().string();
   if (name.empty() || name == "." || name == "..") throw Error(where, 0, "not a file name");
+  const ReplaceFileFaults* faults = replace_file_faults();
+  const auto injected = [&](int ReplaceFileFaults::*step) { return faults != nullptr ? faults->*step : 0; };
   static std::atomic<unsigned> counter{0};
   std::string tmp;
   int fd = -1;
@@ -133,14 +160,18 @@ inline void replace_file(const std::filesystem::path& path, std::string_view byt
     throw Error(where, 0, "cannot open a temporary file " + path_text(tmp) + " for writing: " + errno_text(err));
   const auto fail = [&](const std::string& what, int e) {
     ::unlink(tmp.c_str());
-    throw Error(where, 0, what + ": " + errno_text(e));
+    throw Error(where, 0, what + ": " + errno_text(e) + " (the temporary was removed, the file is unchanged)");
   };
   std::size_t done = 0;
   while (done < bytes.size()) {
     const std::size_t n = std::min<std::size_t>(bytes.size() - done, std::size_t{1} << 30);
-    const ::ssize_t w = ::write(fd, bytes.data() + done, n);
-    if (w < 0) {
-      const int e = errno;
+    ::ssize_t w = -1;
+    int e = injected(&ReplaceFileFaults::write);
+    if (e == 0) {
+      w = ::write(fd, bytes.data() + done, n);
+      if (w < 0) e = errno;
+    }
+    if (e != 0) {
       if (e == EINTR) continue;
       ::close(fd);
       fail("write to " + path_text(tmp) + " failed after " + std::to_string(done) + " of " +
@@ -153,16 +184,61 @@ inline void replace_file(const std::filesystem::path& path, std::string_view byt
     }
     done += static_cast<std::size_t>(w);
   }
-  // Delayed write errors (NFS, quota) surface at close: a failed close is a failed save.
-  if (::close(fd) != 0) fail("closing " + path_text(tmp) + " failed", errno);
-  if (::rename(tmp.c_str(), where.c_str()) != 0) {
-    const int e = errno;
-    fail("cannot replace the file with " + path_text(tmp), e);
+  // The data on the disk before the rename: otherwise a power cut after the rename can leave the
+  // new name on an empty or partly written file (the metadata may reach the disk first).
+  {
+    int e = injected(&ReplaceFileFaults::fsync);
+    if (e == 0) {
+      while (::fsync(fd) != 0) {
+        e = errno;
+        if (e != EINTR) break;
+        e = 0;
+      }
+    }
+    if (e != 0) {
+      ::close(fd);
+      fail("flushing " + path_text(tmp) + " to the disk (fsync) failed", e);
+    }
   }
+  // Delayed write errors (NFS, quota) surface at close: a failed close is a failed save.
+  {
+    int e = injected(&ReplaceFileFaults::close);
+    if (e != 0) {
+      ::close(fd);
+    } else if (::close(fd) != 0) {
+      e = errno;
+    }
+    if (e != 0) fail("closing " + path_text(tmp) + " failed", e);
+  }
+  {
+    int e = injected(&ReplaceFileFaults::rename);
+    if (e == 0 && ::rename(tmp.c_str(), where.c_str()) != 0) e = errno;
+    if (e != 0) fail("cannot replace the file with " + path_text(tmp), e);
+  }
+  // The rename on the disk: the directory entry lives in the directory's own blocks.
+  int e = injected(&ReplaceFileFaults::dir_fsync);
+  if (e == 0) {
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) {
+      e = errno;
+    } else {
+      while (::fsync(dfd) != 0) {
+        e = errno;
+        if (e != EINTR) break;
+        e = 0;
+      }
+      ::close(dfd);
+    }
+  }
+  if (e != 0)
+    throw Error(where, 0,
+                "the new file is in place, but flushing its directory " + path_text(dir) +
+                    " (fsync) failed: " + errno_text(e) + "; the replacement may not survive a power cut");
 }
 #else
 /// Portable fallback of the POSIX replace_file: a uniquely named temporary written with
-/// std::ofstream and renamed. Not exclusive: a link planted under the temporary name is followed.
+/// std::ofstream and renamed. Not exclusive: a link planted under the temporary name is followed;
+/// not flushed to the disk (std::ofstream cannot fsync): a power cut may lose the new content.
 inline void replace_file(const std::filesystem::path& path, std::string_view bytes) {
   refuse_nul(path);
   static std::atomic<unsigned> counter{0};
