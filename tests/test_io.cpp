@@ -920,7 +920,7 @@ TEST(GalleryFile, TheBytesAreLittleEndianWhateverTheHost) {
   const float one = 1.f;
   s.push_row(3, &one);
   ASSERT_EQ(g.enrol(0x0102030405060708, s), reid::Status::kOk);
-  const std::string b = reid::io::serialize_gallery(g, "d");
+  const std::string b = reid::io::detail::serialize_gallery_v1(g, "d");
   // magic 8, version 4, "d" 2+1, "euclidean" 2+9, type 1, dims 4, "kinect_v1" 2+9, count 4, min 4, ids 8, sigs 8
   const std::size_t body = 8 + 4 + 3 + 11 + 1 + 4 + 11 + 4 + 4 + 8 + 8;
   ASSERT_EQ(b.size(), body + 8 + 4 + 4 + 8);
@@ -930,8 +930,10 @@ TEST(GalleryFile, TheBytesAreLittleEndianWhateverTheHost) {
   EXPECT_EQ(b.substr(body + 12, 4), std::string("\x00\x00\x80\x3f", 4));  // 1.0f
 }
 
+/// A version-1 file (the writer of reid before issue 11): the tests below check the version-1
+/// reader, which stays (tests/test_gallery_files.cpp checks version 2).
 std::string small_gallery_bytes(std::string_view descriptor = "sift") {
-  return reid::io::serialize_gallery(random_gallery<FloatGallery>(8, 3, 2), descriptor);
+  return reid::io::detail::serialize_gallery_v1(random_gallery<FloatGallery>(8, 3, 2), descriptor);
 }
 
 /// `b` with its trailing checksum recomputed (to reach the checks behind it).
@@ -1102,9 +1104,9 @@ TEST(GalleryFile, SavingRefusesWhatCouldNotBeLoaded) {
   EXPECT_EQ(g.enrol(1, s), reid::Status::kNonFiniteDescriptor);
   EXPECT_EQ(g.size(), 0u);
   EXPECT_REID_ERROR(reid::io::serialize_gallery(FloatGallery{}, "", "g.bin"), "g.bin", 0,
-                    "descriptor name must be 1..255");
+                    "descriptor name must be 1..1024");
   EXPECT_REID_ERROR(reid::io::serialize_gallery(FloatGallery{}, "a\nb", "g.bin"), "g.bin", 0,
-                    "descriptor name must be 1..255");
+                    "descriptor name must be 1..1024");
 }
 
 TEST(GalleryFile, UnwritableOrMissingPathsAreErrors) {

@@ -277,7 +277,7 @@ inline void check_config(const GalleryConfig& expected, const GalleryFileInfo& i
 inline void check_descriptor_name(std::string_view descriptor, const std::string& source) {
   if (!printable_name(descriptor, false, kMaxConfigChars))
     throw Error(source, 0,
-                "descriptor configuration must be 1.." + std::to_string(kMaxConfigChars) +
+                "descriptor name must be 1.." + std::to_string(kMaxConfigChars) +
                     " printable ASCII characters, got " + quote(descriptor));
 }
 
@@ -901,7 +901,7 @@ template <class T, class JS, class Dist = typename reid::detail::default_distanc
                                                 int dims = -1, Dist dist = Dist{}) {
   auto in = open_input(path);
   return parse_gallery<T, JS, Dist>(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)),
-                                    descriptor, path.string(), dist);
+                                    descriptor, dims, path.string(), dist);
 }
 
 }  // namespace reid::io
