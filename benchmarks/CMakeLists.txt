@@ -15,6 +15,8 @@ function(reid_benchmark name)
 endfunction()
 
 reid_benchmark(bench_pipeline SOURCES bench_pipeline.cpp bench_pcm_body.cpp LIBS reid::reid)
+# Gallery files: save (durable) and load time and file size of every core gallery kind.
+reid_benchmark(bench_gallery_file SOURCES bench_gallery_file.cpp LIBS reid::reid)
 if(TARGET reid::opencv)
   reid_benchmark(bench_extract SOURCES bench_sift.cpp bench_orb.cpp bench_surf_brief.cpp LIBS reid::opencv)
 endif()

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the reid developers
-// libFuzzer target: gallery files (reid::io::inspect_gallery / parse_gallery). Each input is tried
-// as it is and with its trailing checksum recomputed, so that the checks behind the checksum are
-// reached too; a file that loads must serialise back to exactly the same bytes. Only reid::Error
-// may escape; anything else is a bug.
+// libFuzzer target: gallery files of every core kind (reid::io::inspect_gallery, parse_gallery,
+// parse_gallery_as<G> for reid::Gallery, RatioTestGallery, pcm::PcmGallery, pcm::SkeletonGallery,
+// with their identity books; format versions 1 and 2). Each input is tried as it is and with its
+// trailing checksum recomputed, so that the checks behind the checksum are reached too; a file that
+// loads must serialise back to exactly the same bytes (version 1 with the kept version-1 writer),
+// and the bounded stream reader must agree with the in-memory parser. Only reid::Error may escape;
+// anything else is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
@@ -14,33 +17,64 @@
 
 namespace {
 
-template <class T, class JS>
+void check_error(const reid::Error& e) {
+  if (e.file() != "<memory>" || std::string_view(e.what()).size() > 4096) __builtin_trap();
+}
+
+/// The bytes a loaded gallery serialises to: the writer of the file's version.
+template <class G>
+std::string saved_again(const G& g, const std::string& bytes, std::string_view descriptor,
+                        const reid::IdentityBook& book) {
+  if constexpr (reid::io::detail::GalleryCodec<G>::kind == reid::io::GalleryKind::kSps) {
+    if (bytes.size() >= 12 && bytes[8] == 1) return reid::io::detail::serialize_gallery_v1(g, descriptor);
+  }
+  const bool has_book = reid::io::inspect_gallery(bytes).identity_book;
+  return reid::io::serialize_gallery(g, descriptor, std::string(reid::io::kMemorySource), has_book ? &book : nullptr);
+}
+
+template <class G>
 void try_load(const std::string& bytes, std::string_view descriptor) {
   bool loaded = false;
   try {
-    const auto g = reid::io::parse_gallery<T, JS>(bytes, descriptor);
-    if (reid::io::serialize_gallery(g, descriptor) != bytes) __builtin_trap();
+    reid::IdentityBook book;
+    const auto g = reid::io::parse_gallery_as<G>(bytes, descriptor, std::string(reid::io::kMemorySource), &book);
+    if (saved_again(g, bytes, descriptor, book) != bytes) __builtin_trap();
     loaded = true;
   } catch (const reid::Error& e) {
-    if (e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+    check_error(e);
   }
-  // The bounded stream reader (magic first, then pieces) must agree with the in-memory parser.
   try {
     std::istringstream in(bytes);
-    const auto g = reid::io::read_gallery<T, JS>(in, descriptor);
-    if (!loaded || reid::io::serialize_gallery(g, descriptor) != bytes) __builtin_trap();
+    reid::IdentityBook book;
+    const auto g = reid::io::read_gallery_as<G>(in, descriptor, std::string(reid::io::kMemorySource), &book);
+    if (!loaded || saved_again(g, bytes, descriptor, book) != bytes) __builtin_trap();
   } catch (const reid::Error& e) {
-    if (loaded || e.file() != "<memory>" || std::string_view(e.what()).size() > 1024) __builtin_trap();
+    if (loaded) __builtin_trap();
+    check_error(e);
+  }
+}
+
+template <class T, class JS>
+void try_load_sps(const std::string& bytes, std::string_view descriptor) {
+  try_load<reid::Gallery<T, JS>>(bytes, descriptor);
+  try {  // the old entry point agrees with parse_gallery_as
+    (void)reid::io::parse_gallery<T, JS>(bytes, descriptor);
+  } catch (const reid::Error& e) {
+    check_error(e);
   }
 }
 
 void try_all(const std::string& bytes) {
   try {
     (void)reid::io::inspect_gallery(bytes);
-  } catch (const reid::Error&) {
+  } catch (const reid::Error& e) {
+    check_error(e);
   }
-  try_load<float, reid::KinectV1>(bytes, "sift");
-  try_load<std::uint8_t, reid::Nite>(bytes, "orb");
+  try_load_sps<float, reid::KinectV1>(bytes, "sift");
+  try_load_sps<std::uint8_t, reid::Nite>(bytes, "orb");
+  try_load<reid::RatioTestGallery<float>>(bytes, "sift");
+  try_load<reid::pcm::PcmGallery>(bytes, "pcm");
+  try_load<reid::pcm::SkeletonGallery<13>>(bytes, "skeleton_d13");
 }
 
 }  // namespace

@@ -143,7 +143,8 @@ dict camera_xml '<?xml version=\"1.0\"?>' '<opencv_storage>' '</opencv_storage>'
   '</rows>' '<cols>' '</cols>' '<dt>' '</dt>' '<data>' '</data>' '<intrinsic' '</intrinsic>' '<R' '</R>' '<t' '</t>' \
   '<![CDATA[' ']]>' '<!--' '-->' '<?' '?>' '&amp;' '&lt;' '&#x41;' '&#65;' '/>' '<!DOCTYPE' 'nan' 'e+000'
 dict gallery_file 'REIDGAL1' '\x04\x00sift' '\x03\x00orb' '\x09\x00euclidean' '\x07\x00hamming' '\x09\x00kinect_v1' \
-  '\x04\x00nite' '\x14\x00\x00\x00' '\x0f\x00\x00\x00' '\x00\x00\xc0\x7f'
+  '\x04\x00nite' '\x14\x00\x00\x00' '\x0f\x00\x00\x00' '\x00\x00\xc0\x7f' 'CONF' 'SETG' 'ENTR' 'BOOK' \
+  '\x02\x00\x00\x00' '\x03\x00pcm' '\x0c\x00skeleton_d13'
 dict utkinect_labels 'NaN' 's01_e01' 'walk:' ': ' 'carry:  NaN NaN'
 dict ucalgary_name 'subject' '_Seq_' '_Gen_M' '_Gen_F' '_GeometricPositions_' 'N.csv' 'AR.csv' 'AL.csv' 'OA.csv'
 dict crop_names '.jpg' '.bmp' '.JPG' '_1.bmp' '_2.bmp' 'images/'

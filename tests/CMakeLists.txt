@@ -57,7 +57,10 @@ if(TARGET reid::opencv)
             LIBS reid::opencv)
 endif()
 if(TARGET reid::flann AND TARGET reid::opencv)
-  reid_test(test_flann SOURCES test_flann.cpp LIBS reid::flann reid::opencv)
+  reid_test(test_flann SOURCES
+            test_flann.cpp
+            test_flann_gallery_files.cpp
+            LIBS reid::flann reid::opencv)
 endif()
 # The benchmark fixture (reid/bench/): its own small program, since it links Google Benchmark.
 find_package(benchmark QUIET)
@@ -168,7 +171,7 @@ foreach(h ${reid_headers})
   elseif(h MATCHES "^reid/opencv/|^reid/reid_opencv|^reid/datasets/(crops|frames|biwi|iaslab|detail/rgbd_id)\\.hpp")
     list(APPEND reid_hc_opencv ${src})
     list(APPEND reid_tidy_opencv ${h})
-  elseif(h MATCHES "^reid/flann/|^reid/reid_flann")
+  elseif(h MATCHES "^reid/flann/|^reid/reid_flann|^reid/io/flann_gallery_file\\.hpp")
     list(APPEND reid_hc_flann ${src})
     list(APPEND reid_tidy_flann ${h})
   elseif(h MATCHES "^reid/bench/")

@@ -269,7 +269,8 @@ inline void check_config(const GalleryConfig& expected, const GalleryFileInfo& i
     differs("joint count", std::to_string(expected.joints), std::to_string(found.joints));
   if (found.descriptor != expected.descriptor) differs("descriptor", expected.descriptor, found.descriptor);
   if (found.distance != expected.distance) differs("distance", expected.distance, found.distance);
-  if (expected.dims != -1 && info.signatures > 0 && found.dims != expected.dims)
+  const bool fixed_dims = info.kind == GalleryKind::kPcm || info.kind == GalleryKind::kSkeleton;
+  if (expected.dims != -1 && (info.signatures > 0 || fixed_dims) && found.dims != expected.dims)
     differs("dims", std::to_string(expected.dims), std::to_string(found.dims));
 }
 
@@ -613,8 +614,21 @@ struct GalleryCodec<pcm::PcmGallery> {
   static GalleryConfig expected(std::string_view descriptor) {
     return GalleryConfig{std::string(descriptor), "", GalleryElement::kF32, 3, "", 0};
   }
+  /// What the loader refuses in a Setting ("" when it is fine): voxels not positive (the ICP
+  /// model voxel may be 0: no copy), ICP iterations outside 1..1000000, a negative distance or epsilon.
+  static std::string setting_problem(const G::Setting& s) {
+    if (!(s.probe_voxel > 0.f) || !(s.icp_voxel > 0.f) || !(s.icp_model_voxel >= 0.f))
+      return "voxel sides must be positive (icp_model_voxel may be 0)";
+    if (s.icp.max_iterations < 1 || s.icp.max_iterations > 1000000) return "icp.max_iterations outside 1..1000000";
+    if (!(s.icp.max_correspondence_distance > 0.f) || !(s.icp.translation_epsilon >= 0.f) ||
+        !(s.icp.rotation_epsilon >= 0.f) || !(s.icp.relative_mse_epsilon >= 0.f))
+      return "icp distance not positive or an epsilon negative";
+    return "";
+  }
   static void write_setting(ByteWriter& w, const G& g, const std::string& source) {
     const auto& s = g.setting();
+    if (const std::string why = setting_problem(s); !why.empty())
+      throw Error(source, 0, "PcmGallery::Setting: " + why + "; refusing to save");
     put_finite(w, s.probe_voxel, source, "Setting::probe_voxel");
     put_finite(w, s.icp_voxel, source, "Setting::icp_voxel");
     put_finite(w, s.icp_model_voxel, source, "Setting::icp_model_voxel");
@@ -658,6 +672,7 @@ struct GalleryCodec<pcm::PcmGallery> {
       s.icp.rotation_epsilon = get_finite(st, "Setting::icp.rotation_epsilon");
       s.icp.relative_mse_epsilon = get_finite(st, "Setting::icp.relative_mse_epsilon");
       s.icp.min_correspondences = static_cast<std::size_t>(st.u64("Setting::icp.min_correspondences"));
+      if (const std::string why = setting_problem(s); !why.empty()) st.fail("PcmGallery::Setting: " + why);
       if (st.left() != 0) st.fail(std::to_string(st.left()) + " bytes left at the end of section 'SETG'");
     }
     if (info.identities != info.signatures)
@@ -697,6 +712,7 @@ struct GalleryCodec<pcm::SkeletonGallery<D>> {
     w.u8(static_cast<std::uint8_t>(g.setting().metric));
     w.u8(static_cast<std::uint8_t>(g.setting().sequence_score));
     put_finite(w, g.setting().min_sigma, source, "Setting::min_sigma");
+    if (!(g.setting().min_sigma >= 0.f)) throw Error(source, 0, "Setting::min_sigma is negative; refusing to save");
   }
   // ENTR: identities, sequences; per sequence (enrolment order): id, frame count, D floats per frame.
   static void write_entries(ByteWriter& w, const G& g, const std::string& source) {
@@ -722,6 +738,7 @@ struct GalleryCodec<pcm::SkeletonGallery<D>> {
       s.metric = static_cast<pcm::SkeletonMetric>(metric);
       s.sequence_score = static_cast<pcm::SequenceScore>(score);
       s.min_sigma = get_finite(st, "Setting::min_sigma");
+      if (!(s.min_sigma >= 0.f)) st.fail("Setting::min_sigma is negative");
       if (st.left() != 0) st.fail(std::to_string(st.left()) + " bytes left at the end of section 'SETG'");
     }
     G g(s);

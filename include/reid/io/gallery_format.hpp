@@ -372,7 +372,11 @@ inline void inspect_gallery_v2(std::string_view payload, const std::string& sour
     const std::uint64_t len = h.u64("section length");
     if (!known_gallery_section(tag))
       h.fail("section " + quote(tag) + " is not one this reader knows (CONF, SETG, ENTR, BOOK): a file of a newer reid?");
-    if (info.section(tag) != nullptr) h.fail("section " + quote(tag) + " appears twice");
+    // One canonical order, so that a file that loads is exactly what save_gallery writes for it.
+    static constexpr std::string_view kOrder[] = {"CONF", "SETG", "ENTR", "BOOK"};
+    if (i >= 4 || tag != kOrder[i])
+      h.fail("section " + quote(tag) + " out of place: expected " +
+             (i < 4 ? quote(kOrder[i]) : std::string("no more sections")) + " (the order is CONF, SETG, ENTR, BOOK)");
     if (len > h.left())
       h.fail("truncated: section " + quote(tag) + " of " + std::to_string(len) + " bytes, " +
              std::to_string(h.left()) + " left");
@@ -405,6 +409,7 @@ inline void inspect_gallery_v2(std::string_view payload, const std::string& sour
   }
   const bool rows = info.kind == GalleryKind::kSps || info.kind == GalleryKind::kFlann;
   if (rows && info.joints == 0) h.fail(std::string(to_string(info.kind)) + " without a joint set");
+  if (!rows && info.joints != 0) h.fail(std::string(to_string(info.kind)) + " with a joint set");
   ByteReader en = section_reader(payload, *info.section("ENTR"), source);
   info.identities = en.u64("identity count");
   info.signatures = en.u64("item count");
@@ -419,6 +424,9 @@ inline void inspect_gallery_v2(std::string_view payload, const std::string& sour
               std::to_string(info.joints) + " (the joint count)");
     check_gallery_counts(en, info);
   } else {
+    if (info.kind == GalleryKind::kRatioTest && (info.signatures > 0) != (info.dims > 0))
+      en.fail("dims " + std::to_string(info.dims) + " with " + std::to_string(info.signatures) +
+              " keypoint sets (0 exactly when the gallery is empty)");
     if (info.identities > info.signatures)
       en.fail("identity count " + std::to_string(info.identities) + " exceeds the item count " +
               std::to_string(info.signatures));
