@@ -464,7 +464,7 @@ TEST(GalleryFiles, EveryFailingStepOfASaveIsReportedWithTheReasonAndLeavesTheOld
     EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find(c.what), std::string::npos) << msg;
     EXPECT_NE(msg.find(std::strerror(c.err)), std::string::npos) << msg;
-    EXPECT_NE(msg.find("the temporary was removed, the file is unchanged"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(the temporary was removed, the file is unchanged): "), std::string::npos) << msg;
     EXPECT_EQ(dir.entries(), 1u) << "a temporary was left behind after: " << msg;
     EXPECT_EQ(reid::io::load_gallery_as<FloatGallery>(p, "s").identities(), 1u);  // the old file
   }

@@ -1088,9 +1088,9 @@ TEST(GalleryFile, OtherMagicOrVersionIsRefused) {
   EXPECT_REID_ERROR((reid::io::parse_gallery<float, reid::KinectV1>(b, "sift", -1, "g.bin")), "g.bin", 0,
                     "unsupported gallery format 'REIDGAL2'");
   b = small_gallery_bytes();
-  b[8] = '\x02';
+  b[8] = '\x03';
   EXPECT_REID_ERROR((reid::io::parse_gallery<float, reid::KinectV1>(b, "sift", -1, "g.bin")), "g.bin", 0,
-                    "at byte 12: unsupported format version 2, expected 1");
+                    "at byte 12: unsupported format version 3, this reader knows versions 1 and 2");
   EXPECT_REID_ERROR((reid::io::parse_gallery<float, reid::KinectV1>("PNG\x0d\x0a", "sift", -1, "g.bin")), "g.bin", 0,
                     "not a reid gallery file");
 }
@@ -1618,7 +1618,7 @@ TEST(GalleryFile, RefusedEnrolmentIsAnErrorNamingTheFileTheSignatureAndTheReason
 // fuzz_gallery_file: a file of an empty gallery claiming dims 8 loaded, but saved back with dims 0
 // (a Gallery without signatures has no row length), breaking load(save(g)) == g byte for byte.
 TEST(FuzzRegression, EmptyGalleryClaimingNonZeroDimsIsRefused) {
-  std::string b = reid::io::serialize_gallery(FloatGallery{}, "sift");
+  std::string b = reid::io::detail::serialize_gallery_v1(FloatGallery{}, "sift");
   b[kDimsOffset] = '\x08';
   EXPECT_REID_ERROR((reid::io::parse_gallery<float, reid::KinectV1>(resealed(b), "sift", -1, "g.bin")), "g.bin", 0,
                     "dims 8 in an empty gallery (expected 0)");

@@ -33,12 +33,14 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/core/cloud.hpp"
+#include "reid/core/config_name.hpp"
 #include "reid/core/error.hpp"
 #include "reid/core/frame.hpp"
 #include "reid/core/identity_scores.hpp"
@@ -141,6 +143,15 @@ class PcmPipeline {
       : builder_(std::move(builder)), gallery_(std::move(gallery)), skeleton_gallery_(setting.skeleton_gallery) {}
 
   [[nodiscard]] const Gallery& gallery() const noexcept { return gallery_; }
+  /// The configuration that makes this pipeline's models and skeleton descriptors, as gallery
+  /// files record it (io/gallery_file.hpp): "pcm(<cloud source>,<filter>,<segmentation>,<pose
+  /// normaliser>,<model builder>,<skeleton descriptor>)", each reid::policy_config_name() of the
+  /// policy (config_name(), else kName, else "unnamed"). Save both galleries with it.
+  [[nodiscard]] std::string config_name() const {
+    return "pcm(" + policy_config_name(cloud_source) + "," + policy_config_name(filter) + "," +
+           policy_config_name(segmentation) + "," + policy_config_name(normaliser) + "," +
+           policy_config_name(builder_) + "," + policy_config_name(descriptor) + ")";
+  }
   [[nodiscard]] const skeleton_gallery_type& skeleton_gallery() const noexcept { return skeleton_gallery_; }
 
   /// Warps one frame: filter, person cloud, segmentation, then the warp to `pose` (measured from this

@@ -160,7 +160,7 @@ inline void replace_file(const std::filesystem::path& path, std::string_view byt
     throw Error(where, 0, "cannot open a temporary file " + path_text(tmp) + " for writing: " + errno_text(err));
   const auto fail = [&](const std::string& what, int e) {
     ::unlink(tmp.c_str());
-    throw Error(where, 0, what + ": " + errno_text(e) + " (the temporary was removed, the file is unchanged)");
+    throw Error(where, 0, what + " (the temporary was removed, the file is unchanged): " + errno_text(e));
   };
   std::size_t done = 0;
   while (done < bytes.size()) {
