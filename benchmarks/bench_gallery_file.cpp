@@ -131,10 +131,18 @@ using Orb = reid::Gallery<std::uint8_t, JS>;
 const auto make_sift = [](int n) { return make_rows<float>(n, 128); };
 const auto make_orb = [](int n) { return make_rows<std::uint8_t>(n, 32); };
 
-#define REID_GALLERY_FILE_BENCH(kind, G, make)                                                                     \
-  BENCHMARK_CAPTURE(save<G>, kind, #kind, make)->Name("gallery_save/" #kind)->Arg(100)->Arg(1000)->UseRealTime()  \
-      ->Unit(benchmark::kMillisecond);                                                                             \
-  BENCHMARK_CAPTURE(load<G>, kind, #kind, make)->Name("gallery_load/" #kind)->Arg(100)->Arg(1000)->UseRealTime()  \
+#define REID_GALLERY_FILE_BENCH(kind, G, make)  \
+  BENCHMARK_CAPTURE(save<G>, kind, #kind, make) \
+      ->Name("gallery_save/" #kind)             \
+      ->Arg(100)                                \
+      ->Arg(1000)                               \
+      ->UseRealTime()                           \
+      ->Unit(benchmark::kMillisecond);          \
+  BENCHMARK_CAPTURE(load<G>, kind, #kind, make) \
+      ->Name("gallery_load/" #kind)             \
+      ->Arg(100)                                \
+      ->Arg(1000)                               \
+      ->UseRealTime()                           \
       ->Unit(benchmark::kMillisecond)
 
 REID_GALLERY_FILE_BENCH(sift, Sift, make_sift);

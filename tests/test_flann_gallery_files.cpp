@@ -42,8 +42,7 @@ FG flann_gallery(int ids, int per, int dims) {
   s.min_common_joints = 2;
   FG g(s);
   for (int k = 0; k < per; ++k)
-    for (int i = 0; i < ids; ++i)
-      EXPECT_EQ(g.enrol(i, random_signature(rng, dims, 0xfffffu)), reid::Status::kOk);
+    for (int i = 0; i < ids; ++i) EXPECT_EQ(g.enrol(i, random_signature(rng, dims, 0xfffffu)), reid::Status::kOk);
   return g;
 }
 

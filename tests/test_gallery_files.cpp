@@ -54,9 +54,9 @@ std::string error_of(F&& f) {
   }
   return "<no error>";
 }
-#define EXPECT_ERROR_HAS(stmt, what)                                                 \
-  do {                                                                               \
-    const std::string msg_ = error_of([&] { (void)(stmt); });                        \
+#define EXPECT_ERROR_HAS(stmt, what)                                              \
+  do {                                                                            \
+    const std::string msg_ = error_of([&] { (void)(stmt); });                     \
     EXPECT_NE(msg_.find(what), std::string::npos) << "message: " << msg_ << "\n"; \
   } while (false)
 
@@ -254,7 +254,8 @@ TEST(GalleryFiles, PcmGalleryRoundTripsWithIdenticalFitnessScores) {
 
 TEST(GalleryFiles, SkeletonGalleryRoundTripsWithTheSameLearnedProjectionAndScores) {
   const SkelGallery g = skeleton_gallery(3, 2, 5);
-  const auto h = reid::io::parse_gallery_as<SkelGallery>(reid::io::serialize_gallery(g, "skeleton_d13"), "skeleton_d13");
+  const auto h =
+      reid::io::parse_gallery_as<SkelGallery>(reid::io::serialize_gallery(g, "skeleton_d13"), "skeleton_d13");
   EXPECT_EQ(h.sequences(), g.sequences());
   EXPECT_EQ(h.frames(), g.frames());
   ASSERT_EQ(h.projection().rows(), g.projection().rows());
@@ -323,8 +324,8 @@ TEST(GalleryFiles, EveryTruncationAndEveryBitFlipOfASmallSkeletonFileIsRefused) 
                                                         "k");
 }
 TEST(GalleryFiles, EveryTruncationOfAVersion1FileIsRefused) {
-  expect_every_truncation_and_flip_refused<FloatGallery>(reid::io::detail::serialize_gallery_v1(sps_gallery(2, 2, 1), "s"),
-                                                         "s");
+  expect_every_truncation_and_flip_refused<FloatGallery>(
+      reid::io::detail::serialize_gallery_v1(sps_gallery(2, 2, 1), "s"), "s");
 }
 
 // ---- versions, kinds, sections, configurations ------------------------------------------------
@@ -368,7 +369,8 @@ TEST(GalleryFiles, AnUnknownKindOrAnotherKindIsRefusedNamingBoth) {
   std::string b = reid::io::serialize_gallery(pcm_gallery(1, 12), "p");
   EXPECT_ERROR_HAS((reid::io::parse_gallery_as<SkelGallery>(b, "p")),
                    "the file holds a pcm_gallery, not a skeleton_gallery");
-  EXPECT_ERROR_HAS((reid::io::parse_gallery<float, reid::KinectV1>(b, "p")), "the file holds a pcm_gallery, not a gallery");
+  EXPECT_ERROR_HAS((reid::io::parse_gallery<float, reid::KinectV1>(b, "p")),
+                   "the file holds a pcm_gallery, not a gallery");
   b[12] = 9;
   EXPECT_ERROR_HAS((reid::io::parse_gallery_as<reid::pcm::PcmGallery>(resealed(b), "p")), "unknown gallery kind 9");
 }

@@ -12,10 +12,11 @@
 // optionally with a reid::IdentityBook (names, enrolment times). FlannGallery is in
 // io/flann_gallery_file.hpp (it needs FLANN).
 //
-//   serialize_gallery(g, descriptor[, source, &book])  -> bytes      parse_gallery_as<G>(bytes, descriptor[, source, &book])
-//   write_gallery(out, g, descriptor[, source, &book])               read_gallery_as<G>(in, descriptor[, source, &book])
-//   save_gallery(path, g, descriptor[, &book])                       load_gallery_as<G>(path, descriptor[, &book])
-//   parse_gallery / read_gallery / load_gallery<T, JS, Dist>(..., descriptor, dims, ..., dist): reid::Gallery, as before
+//   serialize_gallery(g, descriptor[, source, &book])  -> bytes      parse_gallery_as<G>(bytes, descriptor[, source,
+//   &book]) write_gallery(out, g, descriptor[, source, &book])               read_gallery_as<G>(in, descriptor[,
+//   source, &book]) save_gallery(path, g, descriptor[, &book])                       load_gallery_as<G>(path,
+//   descriptor[, &book]) parse_gallery / read_gallery / load_gallery<T, JS, Dist>(..., descriptor, dims, ..., dist):
+//   reid::Gallery, as before
 //
 // `descriptor` names the configuration that made the content: pass the pipeline's config_name()
 // (SpsPipeline::config_name(), pcm::Pipeline::config_name()), which holds the descriptor's
@@ -108,7 +109,7 @@ void enrol_loaded(G& g, IdentityId id, S&& sig, std::uint64_t index, const std::
 /// old reader) can make version-1 files: the layout of io/gallery_format.hpp, version 1.
 template <class T, class JS, class Dist>
 [[nodiscard]] std::string serialize_gallery_v1(const Gallery<T, JS, Dist>& g, std::string_view descriptor,
-                                            const std::string& source = std::string(kMemorySource)) {
+                                               const std::string& source = std::string(kMemorySource)) {
   static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint8_t>,
                 "reid: gallery files store float (f32) or std::uint8_t (u8) rows only");
   static_assert(has_joint_set_name<JS>::value,
@@ -119,8 +120,7 @@ template <class T, class JS, class Dist>
     throw Error(source, 0,
                 "dims " + std::to_string(g.dims()) + " beyond the format's " + std::to_string(kMaxGalleryDims));
   if (!printable_name(descriptor, false))
-    throw Error(source, 0,
-                "descriptor name must be 1..255 printable ASCII characters, got " + quote(descriptor));
+    throw Error(source, 0, "descriptor name must be 1..255 printable ASCII characters, got " + quote(descriptor));
   static_assert(dist_name.size() <= 255 && JS::kName.size() <= 255, "reid: names longer than 255 characters");
   if (g.setting().min_common_joints < 1 || g.setting().min_common_joints > JS::kCount)
     throw Error(source, 0,
@@ -162,8 +162,8 @@ template <class T, class JS, class Dist>
 
 namespace detail {
 template <class T, class JS, class Dist>
-[[nodiscard]] Gallery<T, JS, Dist> parse_gallery_v1(std::string_view bytes, std::string_view descriptor,
-                                                           int dims, const std::string& source, Dist dist) {
+[[nodiscard]] Gallery<T, JS, Dist> parse_gallery_v1(std::string_view bytes, std::string_view descriptor, int dims,
+                                                    const std::string& source, Dist dist) {
   static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint8_t>,
                 "reid: gallery files store float (f32) or std::uint8_t (u8) rows only");
   static_assert(detail::has_joint_set_name<JS>::value,
@@ -233,7 +233,8 @@ template <class T, class JS, class Dist>
 
 namespace detail {
 
-/// The configuration a version-2 file records (section CONF). A plain value type.
+/// The configuration a version-2 file records (section CONF).
+/// Thread safety: a plain value type; const members may be used from several threads at once.
 struct GalleryConfig {
   std::string descriptor;
   std::string distance;
@@ -245,10 +246,11 @@ struct GalleryConfig {
 
 /// A configuration in words, for messages.
 [[nodiscard]] inline std::string describe(const GalleryConfig& c) {
-  std::string s = "descriptor " + quote(c.descriptor, kMaxConfigChars) + ", distance " + quote(c.distance, 255) +
-                  ", " + std::string(to_string(c.element)) + " rows of " +
+  std::string s = "descriptor " + quote(c.descriptor, kMaxConfigChars) + ", distance " + quote(c.distance, 255) + ", " +
+                  std::string(to_string(c.element)) + " rows of " +
                   (c.dims < 0 ? std::string("any length") : std::to_string(c.dims));
-  if (!c.joint_set.empty()) s += ", joint set " + quote(c.joint_set, 255) + " (" + std::to_string(c.joints) + " joints)";
+  if (!c.joint_set.empty())
+    s += ", joint set " + quote(c.joint_set, 255) + " (" + std::to_string(c.joints) + " joints)";
   return s;
 }
 
@@ -278,8 +280,8 @@ inline void check_config(const GalleryConfig& expected, const GalleryFileInfo& i
 inline void check_descriptor_name(std::string_view descriptor, const std::string& source) {
   if (!printable_name(descriptor, false, kMaxConfigChars))
     throw Error(source, 0,
-                "descriptor name must be 1.." + std::to_string(kMaxConfigChars) +
-                    " printable ASCII characters, got " + quote(descriptor));
+                "descriptor name must be 1.." + std::to_string(kMaxConfigChars) + " printable ASCII characters, got " +
+                    quote(descriptor));
 }
 
 /// A float written to a file: refused when not finite (it could not be loaded back).
@@ -468,8 +470,9 @@ template <class T, class JS, class Dist>
                 "reid: a gallery file needs the joint set's name: add `static constexpr std::string_view kName`");
   static_assert(distance_name<Dist>::value.size() <= 255 && JS::kName.size() <= 255,
                 "reid: names longer than 255 characters");
-  return GalleryConfig{std::string(descriptor), std::string(distance_name<Dist>::value), gallery_element<T>::value,
-                       dims, std::string(JS::kName), JS::kCount};
+  return GalleryConfig{std::string(descriptor),   std::string(distance_name<Dist>::value),
+                       gallery_element<T>::value, dims,
+                       std::string(JS::kName),    JS::kCount};
 }
 
 template <class T, class JS, class Dist>
@@ -523,8 +526,8 @@ struct GalleryCodec<RatioTestGallery<T, Dist>> {
   static GalleryConfig expected(std::string_view descriptor) {
     static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint8_t>,
                   "reid: gallery files store float (f32) or std::uint8_t (u8) rows only");
-    return GalleryConfig{std::string(descriptor), std::string(distance_name<Dist>::value), gallery_element<T>::value,
-                         -1, "", 0};
+    return GalleryConfig{
+        std::string(descriptor), std::string(distance_name<Dist>::value), gallery_element<T>::value, -1, "", 0};
   }
   static void write_setting(ByteWriter& w, const G& g, const std::string& source) {
     put_finite(w, g.setting().ratio, source, "Setting::ratio");
@@ -578,7 +581,8 @@ struct GalleryCodec<RatioTestGallery<T, Dist>> {
       if (!seen.insert(id).second) r.fail("identity " + std::to_string(id) + " appears twice");
       const std::uint64_t sets = r.u64("set count");
       if (sets == 0) r.fail("identity " + std::to_string(id) + " without a keypoint set");
-      if (sets > info.signatures - item) r.fail("more keypoint sets than the header's " + std::to_string(info.signatures));
+      if (sets > info.signatures - item)
+        r.fail("more keypoint sets than the header's " + std::to_string(info.signatures));
       for (std::uint64_t s = 0; s < sets; ++s, ++item) {
         const std::uint64_t count = r.u64("row count");
         if (count == 0) r.fail("keypoint set " + std::to_string(item) + " without a row");
@@ -871,8 +875,8 @@ template <class G>
 [[nodiscard]] G load_gallery_as(const std::filesystem::path& path, std::string_view descriptor,
                                 IdentityBook* book = nullptr) {
   auto in = open_input(path);
-  return parse_gallery_as<G>(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)),
-                             descriptor, path.string(), book);
+  return parse_gallery_as<G>(detail::read_gallery_bytes(in, path.string(), detail::regular_file_size(path)), descriptor,
+                             path.string(), book);
 }
 
 /// Loads a reid::Gallery from bytes (version 1 or 2). The file must hold the configuration of the
@@ -895,8 +899,7 @@ template <class T, class JS, class Dist = typename reid::detail::default_distanc
       throw Error(source, 0, "out of memory while building the gallery of " + std::to_string(bytes.size()) + " bytes");
     }
   }
-  return detail::parse_with_codec<G>(bytes, detail::GalleryCodec<G>::expected(descriptor, dims), source, nullptr,
-                                     dist);
+  return detail::parse_with_codec<G>(bytes, detail::GalleryCodec<G>::expected(descriptor, dims), source, nullptr, dist);
 }
 
 /// parse_gallery over a stream: the magic is checked on the first 8 bytes, the rest is read in

@@ -79,11 +79,11 @@
 namespace reid::io {
 
 inline constexpr std::string_view kGalleryMagic = "REIDGAL1";
-inline constexpr std::uint32_t kGalleryVersion = 2;    ///< the version save_gallery writes
-inline constexpr std::uint32_t kGalleryVersionV1 = 1;  ///< the first version, still read (SPS galleries)
-inline constexpr std::uint32_t kMaxGallerySections = 16;  ///< more sections are refused
-inline constexpr std::size_t kMaxConfigChars = 1024;      ///< longest descriptor configuration name
-inline constexpr std::size_t kMaxPersonNameBytes = 1024;  ///< longest name in an IdentityBook section
+inline constexpr std::uint32_t kGalleryVersion = 2;         ///< the version save_gallery writes
+inline constexpr std::uint32_t kGalleryVersionV1 = 1;       ///< the first version, still read (SPS galleries)
+inline constexpr std::uint32_t kMaxGallerySections = 16;    ///< more sections are refused
+inline constexpr std::size_t kMaxConfigChars = 1024;        ///< longest descriptor configuration name
+inline constexpr std::size_t kMaxPersonNameBytes = 1024;    ///< longest name in an IdentityBook section
 inline constexpr std::uint32_t kMaxGalleryDims = 1u << 16;  ///< larger dims are refused
 /// Larger files and streams are refused (before reading, when the size is known).
 inline constexpr std::size_t kMaxGalleryBytes = std::size_t{1} << 32;
@@ -100,16 +100,22 @@ enum class GalleryKind : std::uint8_t { kSps = 1, kFlann = 2, kRatioTest = 3, kP
 
 [[nodiscard]] constexpr std::string_view to_string(GalleryKind k) noexcept {
   switch (k) {
-    case GalleryKind::kSps: return "gallery";
-    case GalleryKind::kFlann: return "flann_gallery";
-    case GalleryKind::kRatioTest: return "ratio_test_gallery";
-    case GalleryKind::kPcm: return "pcm_gallery";
-    case GalleryKind::kSkeleton: return "skeleton_gallery";
+    case GalleryKind::kSps:
+      return "gallery";
+    case GalleryKind::kFlann:
+      return "flann_gallery";
+    case GalleryKind::kRatioTest:
+      return "ratio_test_gallery";
+    case GalleryKind::kPcm:
+      return "pcm_gallery";
+    case GalleryKind::kSkeleton:
+      return "skeleton_gallery";
   }
   return "unknown";
 }
 
-/// One section of a version-2 file: its tag and where its payload is. A plain value type.
+/// One section of a version-2 file: its tag and where its payload is.
+/// Thread safety: a plain value type; const members may be used from several threads at once.
 struct GallerySection {
   std::string tag;
   std::size_t offset = 0;  ///< first payload byte
@@ -270,9 +276,9 @@ inline void read_gallery_v2_rest(std::istream& in, std::string& bytes, const std
     const std::uint64_t len = sr.u64("section length");
     if (len > kMaxGalleryBytes) sr.fail("absurd section length " + std::to_string(len));
     pos += 12 + len;
-    ensure_gallery_bytes(in, bytes, source, pos,
-                         "section " + quote(std::string_view(bytes).substr(static_cast<std::size_t>(pos - len - 12), 4)),
-                         known_size);
+    ensure_gallery_bytes(
+        in, bytes, source, pos,
+        "section " + quote(std::string_view(bytes).substr(static_cast<std::size_t>(pos - len - 12), 4)), known_size);
   }
   pos += 8;
   ensure_gallery_bytes(in, bytes, source, pos, "the checksum", known_size);
@@ -371,15 +377,16 @@ inline void inspect_gallery_v2(std::string_view payload, const std::string& sour
     const std::string tag(h.view(4, "section tag"));
     const std::uint64_t len = h.u64("section length");
     if (!known_gallery_section(tag))
-      h.fail("section " + quote(tag) + " is not one this reader knows (CONF, SETG, ENTR, BOOK): a file of a newer reid?");
+      h.fail("section " + quote(tag) +
+             " is not one this reader knows (CONF, SETG, ENTR, BOOK): a file of a newer reid?");
     // One canonical order, so that a file that loads is exactly what save_gallery writes for it.
     static constexpr std::string_view kOrder[] = {"CONF", "SETG", "ENTR", "BOOK"};
     if (i >= 4 || tag != kOrder[i])
       h.fail("section " + quote(tag) + " out of place: expected " +
              (i < 4 ? quote(kOrder[i]) : std::string("no more sections")) + " (the order is CONF, SETG, ENTR, BOOK)");
     if (len > h.left())
-      h.fail("truncated: section " + quote(tag) + " of " + std::to_string(len) + " bytes, " +
-             std::to_string(h.left()) + " left");
+      h.fail("truncated: section " + quote(tag) + " of " + std::to_string(len) + " bytes, " + std::to_string(h.left()) +
+             " left");
     info.sections.push_back(GallerySection{tag, h.pos(), static_cast<std::size_t>(len)});
     h.skip(static_cast<std::size_t>(len), "section");
   }
@@ -402,8 +409,8 @@ inline void inspect_gallery_v2(std::string_view payload, const std::string& sour
     info.joint_set = c.str("joint-set name", true);
     const std::uint32_t joints = c.u32("joint count");
     if (info.joint_set.empty() ? joints != 0 : (joints < 1 || joints > 32))
-      c.fail("joint count " + std::to_string(joints) + (info.joint_set.empty() ? " without a joint set (expected 0)"
-                                                                                : " outside 1..32"));
+      c.fail("joint count " + std::to_string(joints) +
+             (info.joint_set.empty() ? " without a joint set (expected 0)" : " outside 1..32"));
     info.joints = static_cast<int>(joints);
     if (c.left() != 0) c.fail(std::to_string(c.left()) + " bytes left at the end of section 'CONF'");
   }

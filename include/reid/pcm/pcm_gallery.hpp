@@ -134,7 +134,9 @@ class PcmGallery {
   [[nodiscard]] IdentityId model_id(std::size_t i) const noexcept { return entries_[i]->id; }
   /// The model at `i` as enrolled (its finite points, in their order): enrolling them again under
   /// model_id(i) with this Setting rebuilds the same model (what io/gallery_file.hpp saves).
-  [[nodiscard]] std::vector<Eigen::Vector3f> model_points(std::size_t i) const { return entries_[i]->model.input_points(); }
+  [[nodiscard]] std::vector<Eigen::Vector3f> model_points(std::size_t i) const {
+    return entries_[i]->model.input_points();
+  }
   [[nodiscard]] const Setting& setting() const noexcept { return setting_; }
 
   /// Scores of `warped_probe` (standard pose) against every model from the identity alignment.

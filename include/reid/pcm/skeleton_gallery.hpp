@@ -227,7 +227,7 @@ class SkeletonGallery {
   std::vector<std::size_t> owner_;  // identity slot of each frame
   std::vector<Eigen::Matrix<double, D, 1>> seq_means_;
   std::vector<std::size_t> seq_ends_;  // end of each sequence in raw_
-  Eigen::MatrixXd within_;  // sum over sequences of the centred frame scatter
+  Eigen::MatrixXd within_;             // sum over sequences of the centred frame scatter
   std::size_t within_frames_ = 0;
   Eigen::MatrixXf projection_, projected_;
 };
