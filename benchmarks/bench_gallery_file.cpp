@@ -131,24 +131,29 @@ using Orb = reid::Gallery<std::uint8_t, JS>;
 const auto make_sift = [](int n) { return make_rows<float>(n, 128); };
 const auto make_orb = [](int n) { return make_rows<std::uint8_t>(n, 32); };
 
-#define REID_GALLERY_FILE_BENCH(kind, G, make)  \
-  BENCHMARK_CAPTURE(save<G>, kind, #kind, make) \
-      ->Name("gallery_save/" #kind)             \
-      ->Arg(100)                                \
-      ->Arg(1000)                               \
-      ->UseRealTime()                           \
-      ->Unit(benchmark::kMillisecond);          \
-  BENCHMARK_CAPTURE(load<G>, kind, #kind, make) \
-      ->Name("gallery_load/" #kind)             \
-      ->Arg(100)                                \
-      ->Arg(1000)                               \
-      ->UseRealTime()                           \
-      ->Unit(benchmark::kMillisecond)
+template <class G, class Make>
+void register_kind(const char* kind, Make make) {
+  benchmark::RegisterBenchmark((std::string("gallery_save/") + kind).c_str(),
+                               [kind, make](benchmark::State& st) { save<G>(st, kind, make); })
+      ->Arg(100)
+      ->Arg(1000)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark((std::string("gallery_load/") + kind).c_str(),
+                               [kind, make](benchmark::State& st) { load<G>(st, kind, make); })
+      ->Arg(100)
+      ->Arg(1000)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
 
-REID_GALLERY_FILE_BENCH(sift, Sift, make_sift);
-REID_GALLERY_FILE_BENCH(orb, Orb, make_orb);
-REID_GALLERY_FILE_BENCH(ratio, reid::RatioTestGallery<float>, make_ratio);
-REID_GALLERY_FILE_BENCH(pcm, reid::pcm::PcmGallery, make_pcm);
-REID_GALLERY_FILE_BENCH(skeleton, reid::pcm::SkeletonGallery<13>, make_skeleton);
+const int registered = [] {
+  register_kind<Sift>("sift", make_sift);
+  register_kind<Orb>("orb", make_orb);
+  register_kind<reid::RatioTestGallery<float>>("ratio", make_ratio);
+  register_kind<reid::pcm::PcmGallery>("pcm", make_pcm);
+  register_kind<reid::pcm::SkeletonGallery<13>>("skeleton", make_skeleton);
+  return 0;
+}();
 
 }  // namespace
