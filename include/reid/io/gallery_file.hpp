@@ -351,6 +351,8 @@ inline void put_section(ByteWriter& w, std::string_view tag, const std::string& 
   conf.str(c.joint_set);
   conf.u32(static_cast<std::uint32_t>(c.joints));
   ByteWriter w;
+  w.bytes().reserve(17 + 4 * 12 + conf.bytes().size() + setg.size() + entr.size() + 8 +
+                    (book != nullptr ? 8 + book->size() * 24 : 0));
   w.bytes().append(kGalleryMagic);
   w.u32(kGalleryVersion);
   w.u8(static_cast<std::uint8_t>(kind));
@@ -392,6 +394,9 @@ struct GalleryCodec {
 template <class G>
 void write_signatures(ByteWriter& w, const G& g, const std::string& source) {
   using T = typename G::signature_type::value_type;
+  std::size_t total = 16;
+  for (const auto& sig : g.signatures()) total += 12 + sig.data().size() * sizeof(T);
+  w.bytes().reserve(total);  // one allocation, not a doubling per few MB
   w.u64(g.identities());
   w.u64(g.size());
   for (std::size_t i = 0; i < g.size(); ++i) {
