@@ -6,7 +6,11 @@
 // R1-Multi), as a table, JSON, CSV and a CMC plot.
 //
 //   reid_eval (--demo | --dataset KIND:PATH) [--method NAME]... [--shots M] [--trials T]
-//             [--seed S] [--json FILE] [--csv FILE] [--plot FILE.png]
+//             [--seed S] [--json FILE] [--csv FILE] [--plot FILE.png] [--open-set [--held-out K]]
+//
+// --open-set runs the watch-list protocol (eval/open_set_eval.hpp): each trial holds K identities
+// out of the gallery, every probe is scored, and the report adds DIR at FAR 1 % and 10 % with the
+// max_distance that gives them (an OpenSetRule a robot can use as it is).
 //
 // Each frame a protocol uses is read once and handed to every method; trials then draw galleries
 // and probes from what was described. The set of methods is fixed at compile time; the command
@@ -16,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -67,7 +72,8 @@ template <class DJS>
 reid::eval::MethodResult evaluate_skeleton(const std::string& name, const std::string& title,
                                            const std::map<reid_eval::FrameKey, SkeletonFrame<DJS>>& frames,
                                            const std::vector<reid::datasets::Sequence>& seqs,
-                                           const std::vector<reid::datasets::Trial>& trials) {
+                                           const std::vector<reid::datasets::Trial>& trials, bool open_set) {
+  reid_eval::OpenSetTally open;
   std::vector<reid::eval::Cmc> cmc, cmc_q;
   std::vector<double> r1m, ex_ms, match_ms;
   reid::eval::MethodResult first;
@@ -77,7 +83,7 @@ reid::eval::MethodResult evaluate_skeleton(const std::string& name, const std::s
         reid_eval::skeleton_split<DJS>(seqs, trials[t], [&](std::size_t s, std::size_t f) -> const SkeletonFrame<DJS>& {
           return frames.at({s, f});
         });
-    auto r = reid_eval::run_skeleton_method<DJS>(name, title, split.gallery, split.probes);
+    auto r = reid_eval::run_skeleton_method<DJS>(name, title, split.gallery, split.probes, open_set ? &open : nullptr);
     cmc.push_back(r.cmc);
     cmc_q.push_back(r.cmc_per_query);
     r1m.push_back(r.r1_multi);
@@ -96,6 +102,7 @@ reid::eval::MethodResult evaluate_skeleton(const std::string& name, const std::s
   first.sequences = sequences;
   first.method = name;
   first.figures.emplace_back("trials", static_cast<double>(trials.size()));
+  if (open_set) open.report(first);
   return first;
 }
 
@@ -103,7 +110,7 @@ void usage(std::ostream& os) {
   os << "usage: reid_eval (--demo | --dataset KIND:PATH) [--method NAME]... [--shots M] [--trials T]\n"
         "                 [--seed S] [--json FILE] [--csv FILE] [--plot FILE.png]\n"
         "                 [--identities N] [--frames F] [--size WxH] [--radius R]\n"
-        "                 [--matcher bruteforce|flann]\n"
+        "                 [--matcher bruteforce|flann] [--open-set [--held-out K]]\n"
         "  (every option also takes the form --option=VALUE)\n\n"
         "  --demo              the built-in synthetic RGB-D people, easy (same illumination) and hard\n"
         "                      (illumination change, partial occlusion and back views in the probes)\n"
@@ -118,6 +125,11 @@ void usage(std::ostream& os) {
         "  --radius R          metric radius R of Eq. 1 around each joint, metres (default 0.10)\n"
         "  --matcher M         bruteforce (default, exact) or flann (KD-tree for real rows, hierarchical\n"
         "                      clustering for binary rows; approximate, as in the SPS paper's timings)\n"
+        "  --open-set          open-set identification (watch list): each trial holds identities out of the\n"
+        "                      gallery and scores every probe; reports DIR (detection-and-identification\n"
+        "                      rate) at FAR (false-accept rate) 1 % and 10 %, and the max_distance giving it\n"
+        "  --held-out K        identities held out per trial, drawn with the seed (default: 30 % of the\n"
+        "                      gallery identities, at least 1; at least 2 must stay enrolled)\n"
         "  --json FILE, --csv FILE, --plot FILE.png|.jpg|.bmp   write the results (checked before the run)\n\n"
         "dataset kinds:\n";
   for (const auto& k : reid_eval::kind_list())
@@ -219,6 +231,9 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
     if (it->needs_depth && !(contents.depth && contents.mask))
       reid_eval::bad_args("method " + m + " needs depth images and person masks (the person's point cloud); " + spec +
                           " has " + (contents.depth ? "no masks" : "no depth"));
+    if (o.open_set && reid_eval::is_pcm_method(m))
+      reid_eval::bad_args("--open-set covers the SPS, keypoint and skeleton methods; " + m +
+                          " (PCM) has no open-set evaluation yet");
     if (reid_eval::is_pcm_method(m))
       if (const auto why = reid_eval::pcm_refusal(contents); !why.empty())
         reid_eval::bad_args("method " + m + " does not apply to " + spec + ": " + why);
@@ -242,12 +257,16 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
     p.gallery_shots = m;
     if (p.group_probes_by_identity) p.probe_shots = m;
     const bool random = p.gallery_shots > 0 || p.probe_shots > 0 || p.identities > 0;
-    if (p.trials > 1 && !random)
+    if (p.trials > 1 && !random && !o.open_set)  // open set: each trial holds out other identities
       reid_eval::bad_args("--trials " + std::to_string(p.trials) + " on " + spec +
                           " would repeat identical runs: every trial uses all frames; give --shots M to draw M frames "
                           "per identity in each trial");
     variants.push_back(p);
     trials.push_back(reid::datasets::draw_trials(ds.sequences(), p, o.seed));
+    if (o.open_set) {
+      const auto [held, why] = reid_eval::hold_out(trials.back(), ds.sequences(), o.held_out, o.seed);
+      if (!why.empty()) reid_eval::bad_args("--open-set on " + spec + ": " + why);
+    }
   }
   std::set<reid_eval::FrameKey> used;
   for (const auto& t : trials)
@@ -323,7 +342,7 @@ void run_dataset(const D& ds, const std::string& spec, const Options& o, std::ve
       t.rows.push_back(std::move(r));
     }
     for (const auto& n : skeleton_methods) {
-      auto r = evaluate_skeleton<DJS>(n, t.title, skeletons, ds.sequences(), trials[v]);
+      auto r = evaluate_skeleton<DJS>(n, t.title, skeletons, ds.sequences(), trials[v], o.open_set);
       r.dataset = t.title;
       reid_eval::note_shots(r, variants[v], trials[v], ds.sequences());
       t.rows.push_back(std::move(r));
@@ -356,6 +375,52 @@ void print_table(const Table& t) {
               100.0 / static_cast<double>(std::max<std::size_t>(1, t.identities)));
 }
 
+/// A figure of a result by name; NaN when absent.
+double figure(const reid::eval::MethodResult& r, const std::string& key) {
+  for (const auto& [k, v] : r.figures)
+    if (k == key) return v;
+  return std::nan("");
+}
+
+/// The open-set figures of a table (reid_eval --open-set): DIR at FAR 1 % and 10 % per frame and
+/// per sequence, with the max_distance that gives them (means over the trials).
+void print_open_set_table(const Table& t) {
+  if (t.rows.empty()) return;
+  const auto& r0 = t.rows.front();
+  std::printf("\n%s, open set: %.1f identities enrolled, %.1f held out per trial (%g trials)\n", t.title.c_str(),
+              figure(r0, "open_set_enrolled_identities"), figure(r0, "open_set_held_out_identities"),
+              figure(r0, "open_set_trials"));
+  std::printf("%-22s %-8s %9s %12s %9s %12s %9s %9s\n", "Approach", "Level", "DIR@FAR1", "max_dist@1", "DIR@FAR10",
+              "max_dist@10", "Enrolled", "Held-out");
+  const auto pct = [](double v) {
+    char b[16];
+    if (std::isfinite(v))
+      std::snprintf(b, sizeof b, "%9.1f", 100.0 * v);
+    else
+      std::snprintf(b, sizeof b, "%9s", "-");
+    return std::string(b);
+  };
+  const auto num = [](double v) {
+    char b[16];
+    if (std::isfinite(v))
+      std::snprintf(b, sizeof b, "%12.5g", v);
+    else
+      std::snprintf(b, sizeof b, "%12s", "-");
+    return std::string(b);
+  };
+  for (const auto& r : t.rows)
+    for (const char* level : {"frame", "sequence"}) {
+      const std::string p = std::string("open_set_") + level + "_";
+      std::printf("%-22s %-8s %s %s %s %s %9.0f %9.0f\n", r.method.c_str(), level, pct(figure(r, p + "far1_dir")).c_str(),
+                  num(figure(r, p + "far1_max_distance")).c_str(), pct(figure(r, p + "far10_dir")).c_str(),
+                  num(figure(r, p + "far10_max_distance")).c_str(), figure(r, p + "enrolled_probes"),
+                  figure(r, p + "held_out_probes"));
+    }
+  std::printf("(DIR in %%: enrolled probes identified and accepted, at the most lenient max_distance whose false-accept\n"
+              " rate on held-out probes is <= 1 %% / 10 %%; means over trials; probes summed over trials; sequence =\n"
+              " mean of the frames' distances per identity; JSON: open_set_* figures in notes)\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -371,7 +436,10 @@ int main(int argc, char** argv) {
       const auto ds = reid_eval::open_dataset(spec, o);
       const std::size_t before = tables.size();
       std::visit([&](const auto& d) { run_dataset(d, spec, o, tables); }, ds);
-      for (std::size_t i = before; i < tables.size(); ++i) print_table(tables[i]);
+      for (std::size_t i = before; i < tables.size(); ++i) {
+        print_table(tables[i]);
+        if (o.open_set) print_open_set_table(tables[i]);
+      }
     }
     std::vector<reid::eval::MethodResult> all;
     for (const auto& t : tables) all.insert(all.end(), t.rows.begin(), t.rows.end());

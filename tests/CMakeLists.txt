@@ -303,6 +303,7 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
 # program so it builds without the big test binaries. One source per line: several people add here.
 reid_test(test_robot SOURCES
           test_open_set.cpp
+          test_open_set_eval.cpp
           LIBS reid::reid)
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 
@@ -316,6 +317,10 @@ elseif(TARGET reid_eval)
   add_test(NAME cli.reid_eval_pcm COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval> -DCROPS=${REID_DATA_DIR}/caviar4reid
                                           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_pcm -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval_pcm.cmake)
   set_tests_properties(cli.reid_eval_pcm PROPERTIES LABELS cli TIMEOUT 300)
+  add_test(NAME cli.reid_eval_open_set
+           COMMAND ${CMAKE_COMMAND} -DREID_EVAL=$<TARGET_FILE:reid_eval> -DUCALGARY=${REID_DATA_DIR}/ucalgary-gait-kinect2
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_open_set -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reid_eval_open_set.cmake)
+  set_tests_properties(cli.reid_eval_open_set PROPERTIES LABELS cli TIMEOUT 600)
 endif()
 
 # C++20: the same headers, with the policy traits as concepts.

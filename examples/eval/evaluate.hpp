@@ -14,6 +14,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/datasets/dataset.hpp"
 #include "reid/eval/cmc.hpp"
+#include "open_set_eval.hpp"
 
 namespace reid_eval {
 
@@ -50,12 +52,17 @@ inline std::pair<double, double> mean_std(const std::vector<double>& v) {
 /// Evaluates signatures `sigs` (per described frame; nullopt = no signature) over `trials`.
 /// `make_gallery(trial)` gives an empty gallery with enrol(id, sig) and match(sig) -> IdentityScores
 /// for that trial (a learned metric is fitted on the trial's training people there).
+/// `open_set`: the trials hold identities out of their galleries (hold_out, open_set_eval.hpp); the
+/// closed-set figures then count only the probes of enrolled identities, and the open-set figures
+/// (OpenSetTally) all probes.
 template <class Sig, class MakeGallery>
 reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<Sig>>& sigs,
                                          const std::vector<reid::datasets::Sequence>& seqs,
                                          const reid::datasets::Protocol& protocol,
-                                         const std::vector<reid::datasets::Trial>& trials, MakeGallery make_gallery) {
+                                         const std::vector<reid::datasets::Trial>& trials, MakeGallery make_gallery,
+                                         bool open_set = false) {
   reid::eval::MethodResult r;
+  OpenSetTally open;
   const bool minimum = minimum_scoring(protocol);
   std::vector<reid::eval::Cmc> frame_cmc, frame_cmc_q, probe_cmc;
   std::vector<double> rank1s, r1m;
@@ -72,13 +79,14 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
     for (const auto& pk : trial.gallery)
       for (std::size_t f : pk.frames)
         if (const Sig* s = sig_of(pk.sequence, f)) (void)gallery.enrol(seqs[pk.sequence].identity, *s);
-    std::vector<reid::eval::Query> frames, groups;
+    std::vector<reid::eval::Query> frames, groups, means;  // means: per sequence, MeanScore (open set)
     for (const auto& probe : trial.probes) {
       const reid::IdentityId truth = seqs[probe.front().sequence].identity;
       reid::Vote vote;
       reid::MeanScore mins;  // multi-shot: mean over the shots of the nearest gallery shot
       auto vacc = vote.start();
       auto macc = mins.start();
+      auto oacc = mins.start();  // open set, single-shot scoring: the distance per sequence
       for (const auto& pk : probe)
         for (std::size_t f : pk.frames) {
           const Sig* s = sig_of(pk.sequence, f);
@@ -91,16 +99,36 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
             macc.add(scores);
           else
             vacc.add(scores);
+          if (open_set && !minimum) oacc.add(scores);
           frames.push_back({truth, std::move(scores)});
         }
+      const auto miss = [&](reid::IdentityScores& sc) {  // no usable frame: the probe is a miss, not dropped
+        if (!sc.ids.empty()) return;
+        sc.ids = gallery.identity_ids();
+        sc.scores.assign(sc.ids.size(), std::numeric_limits<float>::infinity());
+      };
       auto seq_scores = minimum ? macc.result() : vacc.result();
-      if (seq_scores.ids.empty()) {  // no usable frame: the probe is a miss, not dropped
-        seq_scores.ids = gallery.identity_ids();
-        seq_scores.scores.assign(seq_scores.ids.size(), std::numeric_limits<float>::infinity());
+      miss(seq_scores);
+      if (open_set) {
+        auto m = minimum ? seq_scores : oacc.result();
+        miss(m);
+        means.push_back({truth, std::move(m)});
       }
       if (t == 0)
         decisions += (decisions.empty() ? "" : " ") + std::to_string(truth) + "->" + decision_text(seq_scores.best());
       groups.push_back({truth, std::move(seq_scores)});
+    }
+    if (open_set) {
+      const auto ids = gallery_identities(trial, seqs);
+      const std::vector<reid::IdentityId> enrolled(ids.begin(), ids.end());
+      std::set<reid::IdentityId> probe_ids;
+      for (const auto& probe : trial.probes) probe_ids.insert(seqs[probe.front().sequence].identity);
+      std::size_t held = 0;
+      for (const auto id : probe_ids) held += ids.count(id) == 0;
+      open.add_trial(frames, means, enrolled, held);
+      // The closed-set figures: probes of enrolled identities only.
+      frames = enrolled_only(frames, enrolled);
+      groups = enrolled_only(groups, enrolled);
     }
     probes += groups.size();
     if (minimum) {
@@ -129,6 +157,7 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
                                             "identity's nearest gallery shot; rank-1/nAUC per probe"
                                           : "per frame; R1-Multi: vote over each probe sequence");
   r.notes.emplace_back("sequence_decisions", decisions);
+  if (open_set) open.report(r);
   return r;
 }
 

@@ -52,8 +52,8 @@ struct KeypointMethod {
                                     const Options& o) const {
     if (o.flann)
       throw reid::Error(name, 0, "--matcher flann: this method matches by brute force only (use --matcher bruteforce)");
-    auto r =
-        evaluate_trials(sigs, seqs, p, trials, [&](const reid::datasets::Trial&) { return pipeline.make_gallery(); });
+    auto r = evaluate_trials(
+        sigs, seqs, p, trials, [&](const reid::datasets::Trial&) { return pipeline.make_gallery(); }, o.open_set);
     r.method = name;
     r.extraction_ms_per_frame = extracted ? extraction_ms / static_cast<double>(extracted) : 0.0;
     r.figures.emplace_back("frames_extracted", static_cast<double>(extracted));

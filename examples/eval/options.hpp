@@ -33,6 +33,8 @@ struct Options {
   int width = 640, height = 480;
   float radius_m = 0.f;  // R of SPS Eq. 1; 0 = the keypoint source's default
   bool flann = false;    // match through a FLANN index instead of brute force
+  bool open_set = false;  // hold identities out of each trial's gallery; report DIR at FAR (open_set_eval.hpp)
+  int held_out = 0;       // identities held out per trial; 0 = kDefaultHeldOutShare of them
   std::string json, csv, plot;
 };
 
@@ -143,6 +145,11 @@ Options parse(int argc, char** argv, Usage usage, const Methods& methods, const 
       const std::string v = value();
       if (v != "bruteforce" && v != "flann") bad_args("--matcher is bruteforce or flann, got '" + v + "'");
       o.flann = v == "flann";
+    } else if (a == "--open-set") {
+      no_value();
+      o.open_set = true;
+    } else if (a == "--held-out") {
+      o.held_out = static_cast<int>(parse_int(a, value(), 1, 100000));
     } else if (a == "--json") {
       o.json = value();
     } else if (a == "--csv") {
@@ -157,6 +164,8 @@ Options parse(int argc, char** argv, Usage usage, const Methods& methods, const 
   }
   (void)shots_given;
   (void)trials_given;
+  if (o.held_out > 0 && !o.open_set)
+    bad_args("--held-out K holds identities out of the gallery for the open-set evaluation: give --open-set too");
   if (o.demo == !o.datasets.empty()) bad_args("give exactly one of --demo or --dataset KIND:PATH");
   if (o.demo) o.datasets = {"synth:easy", "synth:hard"};
   std::string kind_list;

@@ -13,7 +13,9 @@
 //                 the mean, or median, of the frames' distances) is in the notes.
 // Ground plane (skeleton-d13 only): the sequence's own when the data gives one, else fitted to the
 // sequence's feet (reid::pcm::FootGroundPlane).
-// Header-only; includes reid headers and the standard library only.
+// Open set (reid_eval --open-set): given an OpenSetTally, the trial's curves go there and the
+// closed-set figures count only the probes of enrolled identities.
+// Header-only; includes reid headers, open_set_eval.hpp and the standard library only.
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -34,6 +37,7 @@
 #include "reid/pcm/ground_plane.hpp"
 #include "reid/pcm/skeleton_descriptor.hpp"
 #include "reid/pcm/skeleton_gallery.hpp"
+#include "open_set_eval.hpp"
 
 namespace reid_eval {
 
@@ -129,7 +133,7 @@ template <class Desc, class JS>
 reid::eval::MethodResult evaluate(const Desc& desc, reid::pcm::SkeletonMetric metric, bool sequence_by_vote,
                                   const std::string& method, const std::string& dataset,
                                   const std::vector<SkeletonSequence<JS>>& gallery_seqs,
-                                  const std::vector<SkeletonSequence<JS>>& probe_seqs) {
+                                  const std::vector<SkeletonSequence<JS>>& probe_seqs, OpenSetTally* open) {
   constexpr int D = Desc::dims;
   using Vec = typename Desc::Vector;
   reid::eval::MethodResult r;
@@ -222,6 +226,15 @@ reid::eval::MethodResult evaluate(const Desc& desc, reid::pcm::SkeletonMetric me
     decisions += (decisions.empty() ? "" : " ") + std::to_string(seq.identity) + "->" +
                  (best ? std::to_string(*best) : std::string("none"));
   }
+  if (open) {
+    std::set<reid::IdentityId> ids, held;
+    for (const auto& seq : gallery_seqs) ids.insert(seq.identity);
+    for (const auto& seq : probe_seqs)
+      if (!ids.count(seq.identity)) held.insert(seq.identity);
+    const std::vector<reid::IdentityId> enrolled(ids.begin(), ids.end());
+    open->add_trial(frames, sequences, enrolled, held.size());  // sequences: mean of the frames' distances
+    for (auto* q : {&frames, &sequences, &votes, &means, &medians}) *q = enrolled_only(*q, enrolled);
+  }
   r.cmc = reid::eval::cmc(frames, reid::eval::Averaging::kPerSubject);
   r.cmc_per_query = reid::eval::cmc(frames, reid::eval::Averaging::kPerQuery);
   const double r1_vote = reid::eval::r1_multi(votes), r1_seq = reid::eval::r1_multi(sequences);
@@ -253,17 +266,19 @@ reid::eval::MethodResult evaluate(const Desc& desc, reid::pcm::SkeletonMetric me
 /// `gallery` sequences enrolled and `probes` matched. Per-frame CMC over every probe frame with a
 /// descriptor (frames without one are counted in the notes); R1-Multi per probe sequence, a
 /// sequence without any usable frame counting as a miss. Throws std::invalid_argument for an
-/// unknown method name.
+/// unknown method name. `open`: an open-set run (probes of identities the gallery lacks), whose
+/// curves go to `*open`; the closed-set figures then count the probes of enrolled identities only.
 template <class JS>
 reid::eval::MethodResult run_skeleton_method(const std::string& method, const std::string& dataset_name,
                                              const std::vector<SkeletonSequence<JS>>& gallery,
-                                             const std::vector<SkeletonSequence<JS>>& probes) {
+                                             const std::vector<SkeletonSequence<JS>>& probes,
+                                             OpenSetTally* open = nullptr) {
   if (method == "skeleton")
     return detail::evaluate(reid::pcm::SkeletonDistances<JS>{}, reid::pcm::SkeletonMetric::kDiscriminant, true, method,
-                            dataset_name, gallery, probes);
+                            dataset_name, gallery, probes, open);
   if (method == "skeleton-d13")
     return detail::evaluate(reid::pcm::SkeletonD13<JS>{}, reid::pcm::SkeletonMetric::kEuclidean, true, method,
-                            dataset_name, gallery, probes);
+                            dataset_name, gallery, probes, open);
   throw std::invalid_argument("reid_eval: unknown skeleton method '" + method + "'");
 }
 

@@ -137,7 +137,7 @@ reid::eval::MethodResult evaluate_sps(const M& m, const std::vector<reid::datase
                                 std::to_string(train.size()) + " signatures): " + reid::to_string(s) +
                                 (t.training.empty() ? "; this protocol has no training people (VIPeR has)" : ""));
         return reid::MetricGallery<JS>(std::move(metric));
-      });
+      }, o.open_set);
       r.method = m.name;
       r.extraction_ms_per_frame = m.extracted ? m.extraction_ms / static_cast<double>(m.extracted) : 0.0;
       r.figures.emplace_back("frames_extracted", static_cast<double>(m.extracted));
@@ -149,15 +149,16 @@ reid::eval::MethodResult evaluate_sps(const M& m, const std::vector<reid::datase
   if (o.flann) {
     if constexpr (std::is_same_v<Dist, reid::Euclidean> || std::is_same_v<Dist, reid::Hamming>) {
       using G = reid::flann::FlannGallery<typename M::Sig::value_type, JS, Dist>;
-      r = evaluate_trials(m.sigs, seqs, p, trials, [](const reid::datasets::Trial&) { return G{}; });
+      r = evaluate_trials(
+          m.sigs, seqs, p, trials, [](const reid::datasets::Trial&) { return G{}; }, o.open_set);
     } else {
       throw reid::Error(m.name, 0,
                         std::string("--matcher flann indexes Euclidean or Hamming rows; this method matches with ") +
                             std::string(Dist::kName) + " (use --matcher bruteforce)");
     }
   } else {
-    r = evaluate_trials(m.sigs, seqs, p, trials,
-                        [&](const reid::datasets::Trial&) { return m.pipeline.make_gallery(); });
+    r = evaluate_trials(
+        m.sigs, seqs, p, trials, [&](const reid::datasets::Trial&) { return m.pipeline.make_gallery(); }, o.open_set);
   }
   r.method = m.name + (o.flann ? "+flann" : "");
   r.extraction_ms_per_frame = m.extracted ? m.extraction_ms / static_cast<double>(m.extracted) : 0.0;
