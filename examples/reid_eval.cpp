@@ -411,14 +411,15 @@ void print_open_set_table(const Table& t) {
   for (const auto& r : t.rows)
     for (const char* level : {"frame", "sequence"}) {
       const std::string p = std::string("open_set_") + level + "_";
-      std::printf("%-22s %-8s %s %s %s %s %9.0f %9.0f\n", r.method.c_str(), level, pct(figure(r, p + "far1_dir")).c_str(),
-                  num(figure(r, p + "far1_max_distance")).c_str(), pct(figure(r, p + "far10_dir")).c_str(),
-                  num(figure(r, p + "far10_max_distance")).c_str(), figure(r, p + "enrolled_probes"),
-                  figure(r, p + "held_out_probes"));
+      std::printf("%-22s %-8s %s %s %s %s %9.0f %9.0f\n", r.method.c_str(), level,
+                  pct(figure(r, p + "far1_dir")).c_str(), num(figure(r, p + "far1_max_distance")).c_str(),
+                  pct(figure(r, p + "far10_dir")).c_str(), num(figure(r, p + "far10_max_distance")).c_str(),
+                  figure(r, p + "enrolled_probes"), figure(r, p + "held_out_probes"));
     }
-  std::printf("(DIR in %%: enrolled probes identified and accepted, at the most lenient max_distance whose false-accept\n"
-              " rate on held-out probes is <= 1 %% / 10 %%; means over trials; probes summed over trials; sequence =\n"
-              " mean of the frames' distances per identity; JSON: open_set_* figures in notes)\n");
+  std::printf(
+      "(DIR in %%: enrolled probes identified and accepted, at the most lenient max_distance whose false-accept\n"
+      " rate on held-out probes is <= 1 %% / 10 %%; means over trials; probes summed over trials; sequence =\n"
+      " mean of the frames' distances per identity; JSON: open_set_* figures in notes)\n");
 }
 
 }  // namespace

@@ -192,8 +192,10 @@ TEST(OpenSetEval, EveryPointMatchesDecideProbeByProbeOnRandomScores) {
   }
   for (const auto sweep : {OpenSetSweep::kDistance, OpenSetSweep::kMargin}) {
     reid::OpenSetRule fixed;
-    if (sweep == OpenSetSweep::kDistance) fixed.min_margin = 0.1f;
-    else fixed.max_distance = 0.8f;
+    if (sweep == OpenSetSweep::kDistance)
+      fixed.min_margin = 0.1f;
+    else
+      fixed.max_distance = 0.8f;
     const auto c = reid::eval::open_set_curve(q, gallery, sweep, fixed);
     ASSERT_GT(c.points.size(), 3u);
     for (std::size_t k = 0; k < c.points.size(); ++k) {

@@ -19,10 +19,10 @@
 #include <utility>
 #include <vector>
 
+#include "open_set_eval.hpp"
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/datasets/dataset.hpp"
 #include "reid/eval/cmc.hpp"
-#include "open_set_eval.hpp"
 
 namespace reid_eval {
 
@@ -67,7 +67,7 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
   std::vector<reid::eval::Cmc> frame_cmc, frame_cmc_q, probe_cmc;
   std::vector<double> rank1s, r1m;
   double matching_ms = 0;
-  std::size_t matched = 0, probes = 0;
+  std::size_t matched = 0, probes = 0, frame_probes = 0;  // frame_probes: those the closed-set CMC counts
   std::string decisions;
   const auto sig_of = [&](std::size_t s, std::size_t f) -> const Sig* {
     const auto it = sigs.find({s, f});
@@ -131,6 +131,7 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
       groups = enrolled_only(groups, enrolled);
     }
     probes += groups.size();
+    frame_probes += frames.size();
     if (minimum) {
       // Multi-shot: the probe (M frames of one person) is the query.
       probe_cmc.push_back(reid::eval::cmc(groups, reid::eval::Averaging::kPerSubject));
@@ -146,7 +147,7 @@ reid::eval::MethodResult evaluate_trials(const std::map<FrameKey, std::optional<
   r.cmc = reid::eval::mean_cmc(minimum ? probe_cmc : frame_cmc);
   r.cmc_per_query = reid::eval::mean_cmc(frame_cmc_q);
   r.r1_multi = r1m.empty() ? std::nan("") : mean_std(r1m).first;
-  r.probes = minimum ? probes : matched;
+  r.probes = minimum ? probes : frame_probes;
   r.sequences = probes;
   r.matching_ms_per_frame = matched ? matching_ms / static_cast<double>(matched) : 0.0;
   const auto [m, sd] = mean_std(rank1s);

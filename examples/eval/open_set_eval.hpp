@@ -114,10 +114,13 @@ struct OpenSetTally {
   void report(reid::eval::MethodResult& r) const {
     const double trials = static_cast<double>(frame.size());
     r.figures.emplace_back("open_set_trials", trials);
-    r.figures.emplace_back("open_set_enrolled_identities", trials > 0 ? static_cast<double>(enrolled_identities) / trials : 0.0);
-    r.figures.emplace_back("open_set_held_out_identities", trials > 0 ? static_cast<double>(held_out_identities) / trials : 0.0);
-    for (const auto& [level, curves] : {std::pair<const char*, const std::vector<reid::eval::OpenSetCurve>*>{"frame", &frame},
-                                        {"sequence", &sequence}}) {
+    r.figures.emplace_back("open_set_enrolled_identities",
+                           trials > 0 ? static_cast<double>(enrolled_identities) / trials : 0.0);
+    r.figures.emplace_back("open_set_held_out_identities",
+                           trials > 0 ? static_cast<double>(held_out_identities) / trials : 0.0);
+    for (const auto& [level, curves] :
+         {std::pair<const char*, const std::vector<reid::eval::OpenSetCurve>*>{"frame", &frame},
+          {"sequence", &sequence}}) {
       std::size_t enrolled = 0, held = 0;
       for (const auto& c : *curves) {
         enrolled += c.enrolled_probes;
@@ -147,11 +150,12 @@ struct OpenSetTally {
         r.figures.emplace_back(t + "trials_rejecting_all", static_cast<double>(reject_all));
       }
     }
-    r.notes.emplace_back("open_set", "watch-list protocol (Phillips et al.; NIST FRVT): DIR = share of enrolled "
-                                     "identities' probes identified and accepted, FAR = share of held-out identities' "
-                                     "probes accepted; rule: nearest distance <= max_distance (no margin limit); the "
-                                     "threshold is the most lenient with FAR <= target; frame = per-frame answers, "
-                                     "sequence = mean of the frames' distances per identity (MeanScore)");
+    r.notes.emplace_back("open_set",
+                         "watch-list protocol (Phillips et al.; NIST FRVT): DIR = share of enrolled "
+                         "identities' probes identified and accepted, FAR = share of held-out identities' "
+                         "probes accepted; rule: nearest distance <= max_distance (no margin limit); the "
+                         "threshold is the most lenient with FAR <= target; frame = per-frame answers, "
+                         "sequence = mean of the frames' distances per identity (MeanScore)");
   }
 
  private:

@@ -31,8 +31,8 @@ struct Options {
   int identities = 10;
   int frames = 20;
   int width = 640, height = 480;
-  float radius_m = 0.f;  // R of SPS Eq. 1; 0 = the keypoint source's default
-  bool flann = false;    // match through a FLANN index instead of brute force
+  float radius_m = 0.f;   // R of SPS Eq. 1; 0 = the keypoint source's default
+  bool flann = false;     // match through a FLANN index instead of brute force
   bool open_set = false;  // hold identities out of each trial's gallery; report DIR at FAR (open_set_eval.hpp)
   int held_out = 0;       // identities held out per trial; 0 = kDefaultHeldOutShare of them
   std::string json, csv, plot;

@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "open_set_eval.hpp"
 #include "reid/aggregators/aggregators.hpp"
 #include "reid/core/identity_scores.hpp"
 #include "reid/core/skeleton.hpp"
@@ -37,7 +38,6 @@
 #include "reid/pcm/ground_plane.hpp"
 #include "reid/pcm/skeleton_descriptor.hpp"
 #include "reid/pcm/skeleton_gallery.hpp"
-#include "open_set_eval.hpp"
 
 namespace reid_eval {
 

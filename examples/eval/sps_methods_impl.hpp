@@ -118,7 +118,7 @@ reid::eval::MethodResult evaluate_sps(const M& m, const std::vector<reid::datase
   if constexpr (std::is_same_v<typename Sig::value_type, float>) {
     if (m.learned_metric) {
       std::string why;
-      r = evaluate_trials(m.sigs, seqs, p, trials, [&](const reid::datasets::Trial& t) {
+      const auto make_gallery = [&](const reid::datasets::Trial& t) {
         // The metric of this trial, fitted on its training people only (never a test identity).
         std::vector<Sig> train;
         std::vector<reid::IdentityId> labels;
@@ -137,7 +137,8 @@ reid::eval::MethodResult evaluate_sps(const M& m, const std::vector<reid::datase
                                 std::to_string(train.size()) + " signatures): " + reid::to_string(s) +
                                 (t.training.empty() ? "; this protocol has no training people (VIPeR has)" : ""));
         return reid::MetricGallery<JS>(std::move(metric));
-      }, o.open_set);
+      };
+      r = evaluate_trials(m.sigs, seqs, p, trials, make_gallery, o.open_set);
       r.method = m.name;
       r.extraction_ms_per_frame = m.extracted ? m.extraction_ms / static_cast<double>(m.extracted) : 0.0;
       r.figures.emplace_back("frames_extracted", static_cast<double>(m.extracted));

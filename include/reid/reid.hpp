@@ -56,6 +56,7 @@
 #include "reid/distances/distance.hpp"
 #include "reid/distances/shift_tolerant.hpp"
 #include "reid/eval/cmc.hpp"
+#include "reid/eval/open_set.hpp"
 #include "reid/eval/report.hpp"
 #include "reid/io/biwi.hpp"
 #include "reid/io/camera_xml.hpp"
