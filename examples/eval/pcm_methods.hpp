@@ -167,6 +167,12 @@ class PcmMethods {
 
   /// After the frame pass: the ground plane of each sequence (the data's, else its floor from depth,
   /// else fitted to its feet) and the skeleton descriptor of every frame.
+// g++ 12 -O3 still reports the frame copy below as maybe-uninitialized when inlining changes (the
+// payload is written first, see there): a false positive, silenced here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   void finish_sequences() {
     const auto t0 = Clock::now();
     floors_.fit();
@@ -207,6 +213,9 @@ class PcmMethods {
     }
     extraction_ms_ += ms_since(t0);
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   /// Method `name` ("pcm" or "pcm+skeleton") over the trials of `protocol`.
   [[nodiscard]] reid::eval::MethodResult evaluate(const std::string& name,
