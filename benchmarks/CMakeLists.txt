@@ -21,6 +21,10 @@ endif()
 if(TARGET reid::opencv AND TARGET reid::flann)
   reid_benchmark(bench_matching SOURCES bench_matching.cpp LIBS reid::flann reid::opencv)
 endif()
+# Galleries at scale (issue 11): brute force, FlannGallery and JointIndexGallery, 1,000 to 1,000,000 signatures.
+if(TARGET reid::flann)
+  reid_benchmark(bench_scale SOURCES bench_scale.cpp LIBS reid::flann)
+endif()
 # PCM matching and model update, PCL's IterativeClosestPoint beside ours (PCL modules found here only).
 if(TARGET reid::pcl)
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
