@@ -303,6 +303,7 @@ set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann
 # program so it builds without the big test binaries. One source per line: several people add here.
 reid_test(test_robot SOURCES
           test_open_set.cpp
+          test_scale_gallery.cpp
           LIBS reid::reid)
 reid_test(test_concurrency SOURCES test_concurrency.cpp LIBS reid::reid LABELS concurrency)
 
