@@ -16,7 +16,7 @@
 //   masks TJ-style: each signature (gallery or probe) tracks a share of U(0.6, 1.0) of the 20
 //     joints; the dropped joints are drawn with hands, wrists, ankles and feet three times as
 //     likely as the others.
-// Probes: 400 (200 at 1,000,000), each a new frame of a random enrolled identity. Counters:
+// Probes: 300 (200 at 1,000,000), each a new frame of a random enrolled identity. Counters:
 //   agree     share of probes whose best identity equals reid::Gallery's (measured before the
 //             timed loop, on every probe);
 //   reranked  mean signatures scored exactly per probe (ours), candidates: mean signatures the
@@ -148,7 +148,7 @@ Bench<T>& bench_for(std::size_t n) {
   if (b.n == n) return b;
   b = Bench<T>{};
   b.n = n;
-  const std::size_t np = n >= 1000000 ? 200 : 400;
+  const std::size_t np = n >= 1000000 ? 200 : 300;
   for (std::size_t p = 0; p < np; ++p) b.probes.push_back(make<T>(p, n, true));
   return b;
 }

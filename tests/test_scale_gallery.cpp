@@ -129,7 +129,7 @@ TYPED_TEST(JointIndexGalleryTest, DefaultsAgreeWithBruteForceOnClusteredTjSignat
     EXPECT_LE(st.reranked, static_cast<std::size_t>(ours.setting().rerank));
     agree += out.best() == bf.match(probe).best() ? 1 : 0;
   }
-  EXPECT_GE(agree, probes * 95 / 100) << "measured 200 of 200 (float) and 196 of 200 (binary) when written";
+  EXPECT_GE(agree, probes * 95 / 100) << "measured 200 of 200 for float and binary rows when written";
   EXPECT_LT(reranked, static_cast<std::size_t>(probes) * ours.size() / 20) << "the index re-ranks few signatures";
 }
 

@@ -73,24 +73,32 @@ struct JointIndexMatchStats {
 /// A gallery with the interface of reid::Gallery whose search serves arbitrary joint masks: an
 /// inverted-file index per joint, candidates from the probe's own joints, exact re-ranking.
 ///
-/// Scheme (an inverted file per joint, after Jegou et al., "Product quantization for nearest
-/// neighbor search", PAMI 2011, with the joints as the sub-spaces). Each joint j has a codebook
-/// of up to `cells` centroids (k-means on a sample of the enrolled rows of j: means for float
-/// rows, bitwise majority for binary rows), and every enrolled row of j is filed under its
-/// nearest centroid, with its distance to that centroid. A probe
+/// Scheme (an inverted file per joint, after the coarse quantiser of Jegou et al., "Product
+/// quantization for nearest neighbor search", PAMI 2011, with the joints as sub-spaces, and a
+/// vote over the joints in the spirit of multi-index hashing, Norouzi et al., CVPR 2012). Each
+/// joint j has a codebook of up to `cells` centroids: k-means (Lloyd, `train_iterations` rounds
+/// on `train_per_cell` x cells sampled rows of j), means for float rows, bitwise majority for
+/// binary rows. Euclidean rows are quantised in a random +-1 projection to `projected_dims`
+/// values (Johnson-Lindenstrauss: squared distances kept in expectation), which makes training
+/// and the probe's table about 8 times cheaper at 128 values; binary rows as they are, under
+/// Hamming. Every enrolled row of j is filed under its nearest centroid, with its distance to
+/// it. A probe
 ///  1. computes its distance to every centroid of each of its joints (a table),
 ///  2. takes as candidates the signatures filed in the `probe_cells` nearest cells of any of its
-///     joints,
-///  3. estimates each candidate's signature distance from the table alone, over the joints the
-///     two signatures share (detail::cell_estimate per joint, divided by their count),
-///  4. re-ranks the `rerank` candidates of smallest estimate exactly, with
-///     reid::signature_distance, and keeps per identity the minimum, as reid::Gallery does.
+///     joints, counting for each the probe joints that proposed it (its votes),
+///  3. keeps the `vote_keep` x `rerank` candidates with most votes per joint shared with the
+///     probe, and orders those by votes per shared joint minus an estimate of their distance
+///     from the table (detail::cell_estimate per shared joint, averaged, scaled by the table's
+///     mean): one person's frames fall in the probe's cells on most joints, others on a few,
+///  4. re-ranks the `rerank` first exactly, with reid::signature_distance, and keeps per
+///     identity the minimum, as reid::Gallery does.
 /// Masks on either side are served as they are: a joint missing from the probe just adds no
-/// candidates, one missing from a gallery signature is not in that joint's lists.
+/// candidates and no vote, one missing from a gallery signature is not in that joint's lists,
+/// and the votes are counted per joint the two share.
 ///
 /// What is approximate. Steps 2 and 3: the gallery's nearest signature is found when it lies in
-/// one of the probe's visited cells and its estimate is among the `rerank` best. Every score that
-/// is reported is exact (reid::signature_distance of a real pair), so a score is never lower than
+/// one of the probe's visited cells and survives the vote and the estimate. Every score that is
+/// reported is exact (reid::signature_distance of a real pair), so a score is never lower than
 /// reid::Gallery's, and an identity none of whose signatures was re-ranked scores +infinity: it
 /// ranks after every identity that was found (as in reid::flann::FlannGallery). With
 /// `probe_cells >= cells` and `rerank <= 0` the search is exhaustive and the scores are
@@ -101,9 +109,9 @@ struct JointIndexMatchStats {
 /// existing centroids, and remove() only drops rows. Training is deterministic (`seed`).
 /// Measured in benchmarks/bench_scale.cpp (benchmarks/README.md, "Galleries at scale").
 ///
-/// Cost. A probe with p joints costs p x cells row distances for the table, the candidates'
-/// estimates (about p x probe_cells x size / cells table look-ups), and `rerank` exact signature
-/// distances. Memory per signature beyond reid::Gallery's: per enrolled joint one byte (cell),
+/// Cost. A probe with p joints costs p projections and p x cells coarse distances for the
+/// table, the candidates' votes (about p x probe_cells x size / cells), the estimates of
+/// vote_keep x rerank of them, and `rerank` exact signature distances. Memory per signature beyond reid::Gallery's: per enrolled joint one byte (cell),
 /// one float (distance to the centroid) and a 4-byte list entry, plus a mask and an owner slot.
 ///
 /// Threads. match() and the other const members may run concurrently on any number of threads;
@@ -134,7 +142,9 @@ class JointIndexGallery {
   struct Setting {
     int min_common_joints = 1;  ///< pairs sharing fewer joints score +infinity (as reid::Gallery)
     int cells = 256;            ///< centroids per joint (at most kMaxCells, at most the rows of the joint)
-    int probe_cells = 2;        ///< cells visited per probe joint (>= cells: every cell)
+    /// Cells visited per probe joint (>= cells: every cell). Binary rows need one more than float
+    /// rows for 99 % agreement (benchmarks/bench_scale.cpp).
+    int probe_cells = std::is_same_v<T, float> ? 2 : 3;
     int rerank = 64;            ///< candidates re-ranked exactly (<= 0: every candidate)
     int vote_keep = 4;          ///< candidates estimated after the vote: vote_keep x rerank
     int min_indexed = 2048;     ///< smaller galleries match by brute force
