@@ -291,11 +291,11 @@ if(TARGET reid::opencv AND TARGET reid::flann)
 endif()
 
 # Steady-state allocations, counted through a replaced global operator new (its own program).
-reid_test(test_alloc SOURCES test_alloc.cpp LIBS reid::reid)
+reid_test(test_alloc SOURCES test_alloc.cpp test_alloc_scale.cpp LIBS reid::reid)
 # The replaced operator delete frees what the replaced operator new took from malloc; at -O1 (the
 # sanitizer presets) g++ 12 inlines it into GoogleTest's `delete test` and flags the free as mismatched.
 # Every unit that includes tests/support/allocation_counter.hpp.
-set_source_files_properties(test_alloc.cpp test_alloc_descriptors.cpp test_flann.cpp test_freak_orb.cpp
+set_source_files_properties(test_alloc.cpp test_alloc_scale.cpp test_alloc_descriptors.cpp test_flann.cpp test_freak_orb.cpp
                             test_surf_brief.cpp PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
 
 # Concurrency (also run under ThreadSanitizer: cmake --preset tsan).
