@@ -157,8 +157,8 @@ template <class G>
 double fill(G& g, std::size_t n) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < n; ++i)
-    if (g.enrol(static_cast<reid::IdentityId>(i / kPerIdentity), make<typename G::signature_type::value_type>(i, n, false)) !=
-        reid::Status::kOk)
+    if (g.enrol(static_cast<reid::IdentityId>(i / kPerIdentity),
+                make<typename G::signature_type::value_type>(i, n, false)) != reid::Status::kOk)
       std::abort();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -166,7 +166,8 @@ double fill(G& g, std::size_t n) {
 template <class G>
 [[nodiscard]] std::size_t row_bytes(const G& g) {
   std::size_t b = 0;
-  for (const auto& s : g.signatures()) b += s.data().capacity() * sizeof(typename G::signature_type::value_type) + sizeof(s);
+  for (const auto& s : g.signatures())
+    b += s.data().capacity() * sizeof(typename G::signature_type::value_type) + sizeof(s);
   return b;
 }
 
@@ -249,12 +250,16 @@ template <class T>
 void register_all(const char* kind) {
   for (std::int64_t n = 1000; n <= 1000000; n *= 10) {
     const std::string s = std::string("/") + kind;  // Arg(n) appends "/<size>"
-    benchmark::RegisterBenchmark(("scale_match/bf" + s).c_str(), scale_match<T, Impl::kBf>)->Arg(n)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("scale_match/bf" + s).c_str(), scale_match<T, Impl::kBf>)
+        ->Arg(n)
+        ->Unit(benchmark::kMicrosecond);
     if (n <= 100000)
       benchmark::RegisterBenchmark(("scale_match/flann" + s).c_str(), scale_match<T, Impl::kFlann>)
           ->Arg(n)
           ->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("scale_match/ours" + s).c_str(), scale_match<T, Impl::kOurs>)->Arg(n)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("scale_match/ours" + s).c_str(), scale_match<T, Impl::kOurs>)
+        ->Arg(n)
+        ->Unit(benchmark::kMicrosecond);
   }
 }
 

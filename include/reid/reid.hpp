@@ -74,6 +74,7 @@
 #include "reid/keypoints/skeleton_joints.hpp"
 #include "reid/matching/fusion.hpp"
 #include "reid/matching/gallery.hpp"
+#include "reid/matching/joint_index_gallery.hpp"
 #include "reid/matching/learned_metric.hpp"
 #include "reid/matching/open_set.hpp"
 #include "reid/matching/ratio_test_gallery.hpp"

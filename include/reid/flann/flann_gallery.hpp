@@ -58,6 +58,7 @@ namespace reid::flann {
 /// compared with reid::signature_distance against every probe. Probes that do not cover the
 /// mask are matched against the whole gallery by brute force, exactly as reid::Gallery does.
 /// An empty index mask means "no index": everything is brute force.
+/// For TJ probes (partial masks on both sides) see reid::JointIndexGallery (matching/joint_index_gallery.hpp).
 ///
 /// Scores. They are on reid::Gallery's scale (our normalised distance). A retrieved signature
 /// whose joints shared with the probe are exactly the index mask scores Dist::finish(FLANN

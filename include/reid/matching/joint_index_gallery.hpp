@@ -2,6 +2,7 @@
 // Copyright (c) 2026 the reid developers
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,8 +13,6 @@
 #include <unordered_map>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "reid/core/error.hpp"
 #include "reid/core/identity_scores.hpp"
@@ -111,8 +110,9 @@ struct JointIndexMatchStats {
 ///
 /// Cost. A probe with p joints costs p projections and p x cells coarse distances for the
 /// table, the candidates' votes (about p x probe_cells x size / cells), the estimates of
-/// vote_keep x rerank of them, and `rerank` exact signature distances. Memory per signature beyond reid::Gallery's: per enrolled joint one byte (cell),
-/// one float (distance to the centroid) and a 4-byte list entry, plus a mask and an owner slot.
+/// vote_keep x rerank of them, and `rerank` exact signature distances. Memory per signature beyond reid::Gallery's: per
+/// enrolled joint one byte (cell), one float (distance to the centroid) and a 4-byte list entry, plus a mask and an
+/// owner slot.
 ///
 /// Threads. match() and the other const members may run concurrently on any number of threads;
 /// they take no lock and modify nothing shared (each thread has its own scratch). enrol(),
@@ -145,13 +145,13 @@ class JointIndexGallery {
     /// Cells visited per probe joint (>= cells: every cell). Binary rows need one more than float
     /// rows for 99 % agreement (benchmarks/bench_scale.cpp).
     int probe_cells = std::is_same_v<T, float> ? 2 : 3;
-    int rerank = 64;            ///< candidates re-ranked exactly (<= 0: every candidate)
-    int vote_keep = 4;          ///< candidates estimated after the vote: vote_keep x rerank
-    int min_indexed = 2048;     ///< smaller galleries match by brute force
-    int train_iterations = 4;   ///< k-means (Lloyd) iterations per codebook
-    int train_per_cell = 16;    ///< k-means sample: this many rows per cell (all rows if fewer)
-    int projected_dims = 16;    ///< Euclidean: cells live in a random +-1 projection of this many dims
-                                ///< (<= 0 or >= the row length: in the rows themselves)
+    int rerank = 64;                 ///< candidates re-ranked exactly (<= 0: every candidate)
+    int vote_keep = 4;               ///< candidates estimated after the vote: vote_keep x rerank
+    int min_indexed = 2048;          ///< smaller galleries match by brute force
+    int train_iterations = 4;        ///< k-means (Lloyd) iterations per codebook
+    int train_per_cell = 16;         ///< k-means sample: this many rows per cell (all rows if fewer)
+    int projected_dims = 16;         ///< Euclidean: cells live in a random +-1 projection of this many dims
+                                     ///< (<= 0 or >= the row length: in the rows themselves)
     std::uint64_t seed = 0x5EEDull;  ///< k-means initialisation and sampling
   };
 
@@ -283,7 +283,8 @@ class JointIndexGallery {
       float* t = sc.table.data() + static_cast<std::size_t>(j) * kMaxCells;
       const T* row = probe.row(j);
       if constexpr (std::is_same_v<T, float>) {
-        if (sc.projected.size() < static_cast<std::size_t>(cdims_)) sc.projected.resize(static_cast<std::size_t>(cdims_));
+        if (sc.projected.size() < static_cast<std::size_t>(cdims_))
+          sc.projected.resize(static_cast<std::size_t>(cdims_));
         row = coarse(row, sc.projected.data());
       }
       cell_distances(j, row, t);
@@ -293,9 +294,8 @@ class JointIndexGallery {
       std::uint16_t* order = sc.order.data();
       for (int c = 0; c < cells; ++c) order[c] = static_cast<std::uint16_t>(c);
       if (visit < cells)
-        std::nth_element(order, order + visit, order + cells, [t](std::uint16_t a, std::uint16_t b) {
-          return t[a] < t[b] || (t[a] == t[b] && a < b);
-        });
+        std::nth_element(order, order + visit, order + cells,
+                         [t](std::uint16_t a, std::uint16_t b) { return t[a] < t[b] || (t[a] == t[b] && a < b); });
       for (int v = 0; v < visit; ++v) {
         for (const std::uint32_t s : lists_[list_of(j, order[v])]) {
           // mark = epoch << 8 | votes (the probe joints whose visited cells hold s; <= 32).
@@ -325,21 +325,18 @@ class JointIndexGallery {
       for (std::size_t k = 0; k < nc; ++k) {
         const std::uint32_t s = sc.candidates[k];
         const int shared = __builtin_popcount(mask_[s] & pm.bits());
-        e[k] = shared < min_common ? kInf
-                                   : -static_cast<float>(sc.mark[s] & 255u) / static_cast<float>(shared);
+        e[k] = shared < min_common ? kInf : -static_cast<float>(sc.mark[s] & 255u) / static_cast<float>(shared);
         sc.rank[k] = static_cast<std::uint32_t>(k);
       }
       auto by_key = [e](std::uint32_t x, std::uint32_t y) { return e[x] < e[y] || (e[x] == e[y] && x < y); };
-      const std::size_t pre =
-          std::min(nc, keep * static_cast<std::size_t>(std::max(1, setting_.vote_keep)));
+      const std::size_t pre = std::min(nc, keep * static_cast<std::size_t>(std::max(1, setting_.vote_keep)));
       if (pre < nc)
         std::nth_element(sc.rank.begin(), sc.rank.begin() + static_cast<std::ptrdiff_t>(pre),
                          sc.rank.begin() + static_cast<std::ptrdiff_t>(nc), by_key);
       // The estimate, scaled by the table's mean, breaks ties among equal votes and weighs
       // near-equal ones.
-      const float scale = table_count > 0 && table_sum > 0
-                              ? static_cast<float>(static_cast<double>(table_count) / table_sum)
-                              : 1.f;
+      const float scale =
+          table_count > 0 && table_sum > 0 ? static_cast<float>(static_cast<double>(table_count) / table_sum) : 1.f;
       for (std::size_t r = 0; r < pre; ++r) {
         const std::uint32_t k = sc.rank[r];
         if (e[k] == kInf) continue;
@@ -524,8 +521,7 @@ class JointIndexGallery {
       std::vector<double> acc(udims, 0.0);
       for (const T* r : members)
         for (std::size_t k = 0; k < udims; ++k) acc[k] += r[k];
-      for (std::size_t k = 0; k < udims; ++k)
-        out[k] = static_cast<float>(acc[k] / static_cast<double>(members.size()));
+      for (std::size_t k = 0; k < udims; ++k) out[k] = static_cast<float>(acc[k] / static_cast<double>(members.size()));
     } else {
       std::vector<std::uint32_t> ones(udims * 8u, 0u);
       for (const T* r : members)
@@ -547,7 +543,8 @@ class JointIndexGallery {
       cnorm_[ju].resize(static_cast<std::size_t>(cells_[ju]));
       for (int c = 0; c < cells_[ju]; ++c)
         cnorm_[ju][static_cast<std::size_t>(c)] =
-            Eigen::Map<const Eigen::VectorXf>(centroids_[ju].data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(cdims_), cdims_)
+            Eigen::Map<const Eigen::VectorXf>(
+                centroids_[ju].data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(cdims_), cdims_)
                 .squaredNorm();
     }
   }
@@ -584,8 +581,8 @@ class JointIndexGallery {
       centroids_[ju].assign(static_cast<std::size_t>(cells) * udims, T{});
       if (cells == 0) continue;
       // The sample: a partial Fisher-Yates shuffle of the rows.
-      const std::size_t m =
-          std::min(rows.size(), static_cast<std::size_t>(cells) * static_cast<std::size_t>(std::max(1, setting_.train_per_cell)));
+      const std::size_t m = std::min(rows.size(), static_cast<std::size_t>(cells) *
+                                                      static_cast<std::size_t>(std::max(1, setting_.train_per_cell)));
       for (std::size_t k = 0; k < m; ++k) std::swap(rows[k], rows[k + next(rng) % (rows.size() - k)]);
       sample_rows.resize(m * udims);
       sample.resize(m);
@@ -596,7 +593,8 @@ class JointIndexGallery {
         sample[k] = dst;
       }
       for (int c = 0; c < cells; ++c)  // initial centroids: the first sample rows (distinct positions)
-        std::copy_n(sample[static_cast<std::size_t>(c)], udims, centroids_[ju].data() + static_cast<std::size_t>(c) * udims);
+        std::copy_n(sample[static_cast<std::size_t>(c)], udims,
+                    centroids_[ju].data() + static_cast<std::size_t>(c) * udims);
       assign.assign(m, -1);
       update_norms(j);
       for (int it = 0; it < std::max(0, setting_.train_iterations); ++it) {
@@ -637,9 +635,9 @@ class JointIndexGallery {
   std::array<std::vector<T>, kJoints> centroids_;        // joint -> cells x cdims_
   std::array<std::vector<float>, kJoints> cnorm_;        // joint -> squared centroid norms (Euclidean)
   std::vector<std::vector<std::uint32_t>> lists_ = std::vector<std::vector<std::uint32_t>>(kTable);
-  int cdims_ = 0;                                        // row length in the coarse space
-  std::vector<float> proj_;                              // cdims_ x dims, row-major (empty: no projection)
-  std::vector<T> buf_;                                   // one coarse row (enrol / train only)
+  int cdims_ = 0;            // row length in the coarse space
+  std::vector<float> proj_;  // cdims_ x dims, row-major (empty: no projection)
+  std::vector<T> buf_;       // one coarse row (enrol / train only)
   bool trained_ = false;
   std::size_t trained_size_ = 0;
 };
