@@ -117,7 +117,9 @@ struct JointIndexMatchStats {
 /// Threads. match() and the other const members may run concurrently on any number of threads;
 /// they take no lock and modify nothing shared (each thread has its own scratch). enrol(),
 /// remove(), assignment and moves need exclusive access (no concurrent match), as for std
-/// containers; enrol() may retrain the codebooks (size() x cells row distances).
+/// containers; enrol() may retrain the codebooks (size() x cells coarse distances: the enrol
+/// that reaches 65,536 float signatures takes seconds). The index is plain data, so copies hold
+/// the same index and copying may run concurrently with matches on the source.
 /// Memory. match(probe, out) reuses `out` and a per-thread scratch (grown, never shrunk): in the
 /// steady state it allocates nothing.
 /// Bad input gives a Status, as reid::Gallery: kLengthMismatch, kEmptyGallery, kNoUsableJoints,
