@@ -311,7 +311,7 @@ reid_test(test_robot SOURCES
           test_open_set_eval.cpp
           test_scale_gallery.cpp
           LIBS reid::reid)
-reid_test(test_concurrency SOURCES test_concurrency.cpp test_shared_gallery.cpp LIBS reid::reid LABELS concurrency)
+reid_test(test_concurrency SOURCES test_concurrency.cpp test_shared_gallery.cpp test_stream_shared.cpp LIBS reid::reid LABELS concurrency)
 
 # reid_eval end to end (outputs and command-line errors).
 if(TARGET reid_eval AND CMAKE_VERSION VERSION_LESS 3.19)
