@@ -29,8 +29,12 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
+#include "reid/core/identity_book.hpp"
+#include "reid/io/gallery_file.hpp"
 #include "reid/io/stream_config.hpp"
 #include "reid/io/utkinect.hpp"
 #include "reid/runtime/pipelines.hpp"
@@ -84,6 +88,21 @@ struct TrackLog {
   bool ever_named = false;
 };
 
+/// The configuration recorded in a saved gallery file: the SPS pipeline's own config_name() (its
+/// descriptor's setting values, keypoint source, joint policy, distance), else the run-time name.
+template <class Policy, class = void>
+struct has_pipeline_config : std::false_type {};
+template <class Policy>
+struct has_pipeline_config<Policy, std::void_t<decltype(std::declval<const Policy&>().pipeline.config_name())>>
+    : std::true_type {};
+template <class Policy>
+std::string gallery_configuration(const Policy& policy, const std::string& name) {
+  if constexpr (has_pipeline_config<Policy>::value)
+    return policy.pipeline.config_name();
+  else
+    return "reid_stream:" + name;
+}
+
 /// The replay, compiled for one policy. `gallery_sequences` are (identity, frames) enrolled before
 /// the replay; `steps` are replayed in order; `truth` gives each track's person.
 template <class Policy>
@@ -92,8 +111,25 @@ int replay(Policy& policy, const reid::io::StreamConfig& cfg,
            const std::vector<Step>& steps, const std::map<TrackId, std::optional<reid::IdentityId>>& truth,
            bool every_frame) {
   auto gallery = policy.make_gallery();
+  // With `gallery: FILE` in the configuration: load it when it exists (a robot's restart), else
+  // enrol and save it there (durably) for the next run. A file that cannot be loaded (corrupt, of
+  // another pipeline) is an error that names it, and it is left as it is.
+  const std::string conf = gallery_configuration(policy, cfg.pipeline);
+  const bool load = !cfg.gallery.empty() && std::filesystem::exists(cfg.gallery);
+  if (load) {
+    reid::IdentityBook book;
+    try {
+      gallery = reid::io::load_gallery_as<decltype(gallery)>(cfg.gallery, conf, &book);
+    } catch (const reid::Error& e) {
+      std::fprintf(stderr, "reid_stream: cannot load the gallery: %s (the file is left as it is)\n", e.what());
+      return 2;
+    }
+    std::printf("loaded gallery %s: %zu identities, %zu names\n", cfg.gallery.c_str(), gallery.identity_ids().size(),
+                book.size());
+  }
   // Enrol each gallery sequence through the policy (describe every frame, enrol them as one set).
-  {
+  if (!load) {
+    reid::IdentityBook book;
     typename Policy::scratch_type scratch;
     for (const auto& [id, frames] : gallery_sequences) {
       std::vector<typename Policy::probe_type> probes(frames.size());
@@ -108,6 +144,16 @@ int replay(Policy& policy, const reid::io::StreamConfig& cfg,
       }
       std::printf("enrolled person %lld from %zu of %zu frames\n", static_cast<long long>(id), ok.size(),
                   frames.size());
+      book.set(id, "person " + std::to_string(id), reid::IdentityBook::now_ns());
+    }
+    if (!cfg.gallery.empty()) {
+      try {
+        reid::io::save_gallery(cfg.gallery, gallery, conf, &book);
+      } catch (const reid::Error& e) {
+        std::fprintf(stderr, "reid_stream: cannot save the gallery: %s\n", e.what());
+        return 2;
+      }
+      std::printf("saved gallery %s (%s)\n", cfg.gallery.c_str(), conf.c_str());
     }
   }
   reid::stream::Reidentifier<Policy> re(gallery, policy, cfg.stream_setting());
@@ -218,8 +264,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (pipeline) cfg.pipeline = *pipeline;
-  if (!cfg.gallery.empty())
-    std::printf("note: gallery '%s' not loaded (reid_stream enrols from the replayed data)\n", cfg.gallery.c_str());
   std::printf(
       "pipeline %s, max_distance %g, min_margin %g, history %d frames, timeout %g s, min_votes %d, "
       "min_share %g\n",
