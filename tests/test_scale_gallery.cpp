@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -78,7 +79,15 @@ void fill(G& g, const Data<T>& d, int per_identity, Rng& r) {
 template <class T>
 class JointIndexGalleryTest : public ::testing::Test {};
 using ElementTypes = ::testing::Types<float, std::uint8_t>;
-TYPED_TEST_SUITE(JointIndexGalleryTest, ElementTypes);
+/// Test names by element type (a name generator also keeps clang's -Wpedantic quiet about the
+/// macro's empty variadic argument).
+struct ElementName {
+  template <class T>
+  static std::string GetName(int) {
+    return std::is_same_v<T, float> ? "float" : "binary";
+  }
+};
+TYPED_TEST_SUITE(JointIndexGalleryTest, ElementTypes, ElementName);
 
 TYPED_TEST(JointIndexGalleryTest, ExhaustiveSearchGivesTheGallerysScoresExactly) {
   using T = TypeParam;

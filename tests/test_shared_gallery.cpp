@@ -61,7 +61,15 @@ void expect_same_scores(const reid::IdentityScores& a, const reid::IdentityScore
 template <class T>
 class SharedGalleryTyped : public ::testing::Test {};
 using ElementTypes = ::testing::Types<float, std::uint8_t>;
-TYPED_TEST_SUITE(SharedGalleryTyped, ElementTypes);
+/// Test names by element type (a name generator also keeps clang's -Wpedantic quiet about the
+/// macro's empty variadic argument).
+struct ElementName {
+  template <class T>
+  static std::string GetName(int) {
+    return std::is_same_v<T, float> ? "float" : "binary";
+  }
+};
+TYPED_TEST_SUITE(SharedGalleryTyped, ElementTypes, ElementName);
 
 TYPED_TEST(SharedGalleryTyped, ScoresEqualAGalleryWithTheSameEnrolmentsAndRemovalsAfterEveryChange) {
   using T = TypeParam;
