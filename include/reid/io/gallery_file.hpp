@@ -758,7 +758,7 @@ struct GalleryCodec<pcm::SkeletonGallery<D>> {
       const IdentityId id = r.i64("identity id");
       const std::uint64_t n = r.u64("frame count");
       if (n == 0) r.fail("sequence " + std::to_string(i) + " without a frame");
-      if (n > r.left() / (4u * static_cast<unsigned>(D)))
+      if (n > r.left() / (std::uint64_t{4} * static_cast<std::uint64_t>(D)))
         r.fail("truncated: sequence " + std::to_string(i) + " of " + std::to_string(n) + " frames");
       std::vector<typename G::Vector> frames(static_cast<std::size_t>(n));
       for (auto& f : frames)

@@ -391,7 +391,8 @@ class JointIndexGallery {
                     (slot_.capacity() + mask_.capacity()) * sizeof(std::uint32_t);
     b += proj_.capacity() * sizeof(float);
     for (const auto& c : centroids_) b += c.capacity() * sizeof(T);
-    for (const auto& l : lists_) b += l.capacity() * sizeof(std::uint32_t) + sizeof(l);
+    b += lists_.capacity() * sizeof(typename decltype(lists_)::value_type);  // the lists' own headers
+    for (const auto& l : lists_) b += l.capacity() * sizeof(std::uint32_t);
     return b;
   }
 
